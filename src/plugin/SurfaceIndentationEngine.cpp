@@ -1,0 +1,154 @@
+// SurfaceIndentationEngine: see the class documentation in the header.
+// Licence: GPL-2.0-or-later (as YADE, which loads it).
+#include "SurfaceIndentationEngine.hpp"
+
+#include <core/Body.hpp>
+#include <core/BodyContainer.hpp>
+#include <core/Interaction.hpp>
+#include <core/Scene.hpp>
+#include <core/State.hpp>
+
+#include <sstream>
+#include <stdexcept>
+
+namespace yade {
+
+YADE_PLUGIN((SurfaceIndentationEngine));
+
+namespace {
+	std::invalid_argument badInput(const std::string& what) { return std::invalid_argument("SurfaceIndentationEngine: " + what); }
+
+	bool isAxisUnitVector(const Vector3r& n)
+	{
+		int nonZero = 0;
+		for (int i = 0; i < 3; i++) {
+			if (n[i] == 0) continue;
+			if (n[i] != 1 && n[i] != -1) return false;
+			nonZero++;
+		}
+		return nonZero == 1;
+	}
+} // namespace
+
+// Explicit bad values fail as soon as they are given (keyword construction, O.load);
+// values still unset (NaN) fail at the first step.
+void SurfaceIndentationEngine::postLoad(SurfaceIndentationEngine&)
+{
+	if (!(math::isnan(hardness) || hardness > 0) || math::isinf(hardness))
+		throw badInput("hardness must be a finite value > 0 [Pa], got " + std::to_string(hardness));
+	if (!(math::isnan(areaPerSphere) || areaPerSphere > 0) || math::isinf(areaPerSphere))
+		throw badInput("areaPerSphere must be a finite value > 0 [m²], got " + std::to_string(areaPerSphere));
+	if (!isAxisUnitVector(normal)) throw badInput("normal must be a unit vector along a coordinate axis, e.g. (0,0,-1) or (0,0,1)");
+	if (plasticDisp.size() != ids.size()) resetState();
+	idsNeedCheck = true;
+}
+
+void SurfaceIndentationEngine::checkScalars() const
+{
+	if (!(hardness > 0) || math::isinf(hardness)) throw badInput("hardness must be set to a finite value > 0 [Pa]");
+	if (!(areaPerSphere > 0) || math::isinf(areaPerSphere)) throw badInput("areaPerSphere must be set to a finite value > 0 [m²]");
+	if (!isAxisUnitVector(normal)) throw badInput("normal must be a unit vector along a coordinate axis, e.g. (0,0,-1) or (0,0,1)");
+}
+
+// An id must name a body that exists or existed (a deleted body's slot is tolerated and
+// skipped), is a Sphere, and is not dynamic.
+void SurfaceIndentationEngine::checkIds() const
+{
+	const BodyContainer& bodies = *scene->bodies;
+	for (const int id : ids) {
+		if (id < 0 || (size_t)id >= bodies.size()) throw badInput("body id " + std::to_string(id) + " does not exist");
+		if (!bodies.exists(id)) continue;
+		const shared_ptr<Body>& b = bodies[id];
+		if (!b->shape || b->shape->getClassName() != "Sphere")
+			throw badInput("body " + std::to_string(id) + " is not a sphere (" + (b->shape ? b->shape->getClassName() : "no shape") + ")");
+		if (b->isDynamic()) throw badInput("body " + std::to_string(id) + " is dynamic; surface spheres must be fixed (dynamic=False)");
+	}
+}
+
+void SurfaceIndentationEngine::resetState()
+{
+	plasticDisp.assign(ids.size(), 0);
+	yieldFlags.assign(ids.size(), 0);
+	load.assign(ids.size(), 0);
+	numYielding       = 0;
+	indentationVolume = 0;
+	yieldArea         = 0;
+	plasticWork       = 0;
+}
+
+// BoundDispatcher gives a body that did not move since the last collider run a bound with
+// no sweep margin, so the first motion of a fixed sphere would trigger the collider again.
+// Right after a collider run (bound updated this step), shift the reference position by a
+// negligible length: the next run then sees a displacement and keeps a margin of at least
+// InsertionSortCollider.minSweepDistFactor*verletDist. NewtonIntegrator still triggers the
+// collider when the real displacement exceeds that margin, so bounds stay valid.
+void SurfaceIndentationEngine::keepBoundsMobile(const shared_ptr<Body>& b) const
+{
+	Bound* bound = b->bound.get();
+	if (!bound || bound->lastUpdateIter != scene->iter) return;
+	const Real size = (bound->max - bound->min).maxCoeff();
+	if (!(size > 0) || math::isinf(size)) return;
+	bound->refPos = b->state->pos - 1e-9 * size * normal;
+}
+
+void SurfaceIndentationEngine::action()
+{
+	checkScalars();
+	if (plasticDisp.size() != ids.size()) {
+		resetState();
+		idsNeedCheck = true;
+	}
+	if (idsNeedCheck) {
+		checkIds();
+		idsNeedCheck = false;
+	}
+	const Real threshold = areaPerSphere * hardness;
+	const Real dt        = scene->dt;
+	BodyContainer& bodies = *scene->bodies;
+	scene->forces.sync();
+
+	const long n       = (long)ids.size();
+	int        nYield  = 0;
+	Real       sumDisp = 0;
+	Real       work    = 0;
+#ifdef YADE_OPENMP
+#pragma omp parallel for schedule(static) reduction(+ : nYield, sumDisp, work)
+#endif
+	for (long k = 0; k < n; k++) {
+		const Body::id_t id = ids[k];
+		if (!bodies.exists(id)) {
+			yieldFlags[k] = 0;
+			load[k]       = 0;
+			sumDisp += plasticDisp[k];
+			continue;
+		}
+		const shared_ptr<Body>& b = bodies[id];
+		keepBoundsMobile(b);
+		State*     state = b->state.get();
+		const Real f     = scene->forces.getForce(id).dot(normal);
+		load[k]          = f;
+		yieldFlags[k]    = (f > threshold) ? 1 : 0;
+		if (yieldFlags[k]) {
+			nYield++;
+			Real fastest = 0; // fastest approach speed of a partner along the inward normal
+			for (const auto& idIntr : b->intrs) {
+				if (!idIntr.second->isReal() || !bodies.exists(idIntr.first)) continue;
+				const Real v = (bodies[idIntr.first]->state->vel - state->vel).dot(normal);
+				if (v > fastest) fastest = v;
+			}
+			const Real dz = dt * fastest;
+			if (dz > 0) {
+				state->pos += dz * normal;
+				plasticDisp[k] += dz;
+				work += f * dz;
+			}
+		}
+		sumDisp += plasticDisp[k];
+	}
+	numYielding       = nYield;
+	yieldArea         = areaPerSphere * nYield;
+	indentationVolume = areaPerSphere * sumDisp;
+	plasticWork += work;
+}
+
+} // namespace yade
