@@ -1,0 +1,278 @@
+"""Tests of surfindent.grid: lattice, plate convention, grid properties, YADE cross-check.
+
+Expected values are written out by hand (formulas or counts), not taken from the module.
+"""
+import math
+import time
+
+import numpy as np
+import pytest
+from scipy.spatial import cKDTree
+
+from surfindent import grid, masks
+
+SQ3 = math.sqrt(3.0)
+
+
+@pytest.fixture
+def yade_importable():
+    from surfindent import yadeenv
+    try:
+        yadeenv.ensure_importable()
+    except RuntimeError as err:  # YADE not installed: the numpy tests still run
+        pytest.skip(str(err))
+
+
+# ---------------------------------------------------------------- hd and phi
+
+@pytest.mark.parametrize("ov, hd_over_rs, phi_deg", [
+    (1.0, 1.0, 0.0),                                               # touching: full depth, closed
+    (1.5, 1 - math.sqrt(5) / 3, math.degrees(math.acos(-1 / 9))),   # sqrt(1-1/2.25) = sqrt(5)/3
+    (2.0, 1 - SQ3 / 2, 120.0),
+    (3.0, 1 - 2 * math.sqrt(2) / 3, math.degrees(math.acos(-7 / 9))),  # cos(phi) = 2/ov^2 - 1
+])
+def test_hd_phi_hand_values(ov, hd_over_rs, phi_deg):
+    rs = 0.15e-3
+    spec = grid.GridSpec(rs=rs, ov=ov, L=1e-3, W=1e-3)
+    props = grid.grid_properties(spec)
+    assert props.hd == pytest.approx(hd_over_rs * rs, rel=1e-12, abs=1e-18)
+    assert props.phi_deg == pytest.approx(phi_deg, abs=1e-9)
+    assert props.phi == pytest.approx(math.radians(phi_deg), abs=1e-11)
+    assert grid.valley_angle(ov) == pytest.approx(math.radians(phi_deg), abs=1e-11)
+
+
+@pytest.mark.parametrize("ov", [1.2, 2.0, 3.0, 7.5])
+def test_hd_phi_from_circle_geometry(ov):
+    """1D picture built explicitly: circles of radius rs at (-d/2, 0) and (d/2, 0)."""
+    rs = 2.0
+    d = 2 * rs / ov
+    h = math.sqrt(rs**2 - (d / 2) ** 2)        # upper intersection point P = (0, h)
+    assert grid.valley_depth(rs, ov) == pytest.approx(rs - h, rel=1e-12)  # tops at y = rs
+    # surfaces leaving P on the open (upper) side: perpendicular to the radius vectors
+    t_left = np.array([-h, d / 2])             # left circle, radius vector (d/2, h)
+    t_right = np.array([h, d / 2])             # right circle, radius vector (-d/2, h)
+    cosang = t_left @ t_right / (np.linalg.norm(t_left) * np.linalg.norm(t_right))
+    assert grid.valley_angle(ov) == pytest.approx(math.acos(cosang), abs=1e-12)
+
+
+def test_phi_limits_and_independent_of_rs():
+    assert grid.valley_angle(1e9) == pytest.approx(math.pi, abs=1e-8)
+    a = grid.grid_properties(grid.GridSpec(rs=0.05e-3, ov=2.5, L=1e-3, W=1e-3)).phi
+    b = grid.grid_properties(grid.GridSpec(rs=0.25e-3, ov=2.5, L=3e-3, W=3e-3)).phi
+    assert a == b
+
+
+# ---------------------------------------------------------------- counts and a_s
+
+def test_three_rows_of_four():
+    """L = 4d, W = 3 rows: rows at y0 + hy*(1/2, 3/2, 5/2), 4 spheres each."""
+    rs, ov = 0.1e-3, 2.0
+    d, hy = 1e-4, SQ3 / 2 * 1e-4
+    x0, y0 = 1e-3, -2e-3
+    spec = grid.GridSpec(rs=rs, ov=ov, L=4 * d, W=3 * hy, x0=x0, y0=y0, top_z=0.5e-3)
+    c = grid.hex_centres(spec)
+    props = grid.grid_properties(spec)
+    assert len(c) == 12 and props.N == 12
+    assert props.a_s == pytest.approx(4 * d * 3 * hy / 12, rel=1e-12)
+    assert props.a_s == pytest.approx(SQ3 / 2 * d**2, rel=1e-12)   # exactly one cell each
+    assert props.a_s * props.N == pytest.approx(spec.L * spec.W, rel=1e-14)
+    rows = np.unique(np.round((c[:, 1] - y0) / hy, 9))
+    np.testing.assert_allclose(rows, [0.5, 1.5, 2.5])
+    row0 = np.sort(c[np.isclose(c[:, 1], y0 + hy / 2, rtol=0, atol=1e-12), 0])
+    row1 = np.sort(c[np.isclose(c[:, 1], y0 + 1.5 * hy, rtol=0, atol=1e-12), 0])
+    np.testing.assert_allclose(row0, x0 + d * np.array([0.75, 1.75, 2.75, 3.75]), atol=1e-15)
+    np.testing.assert_allclose(row1, x0 + d * np.array([0.25, 1.25, 2.25, 3.25]), atol=1e-15)
+
+
+def test_odd_half_length_alternates_row_counts():
+    """L = 4.5d: rows at 3d/4 + n d hold 4 (19d/4 > 4.5d), rows at d/4 + n d hold 5."""
+    d, hy = 1e-4, SQ3 / 2 * 1e-4
+    spec = grid.GridSpec(rs=0.15e-3, ov=3.0, L=4.5 * d, W=3 * hy)
+    c = grid.hex_centres(spec)
+    per_row = [np.sum(np.isclose(c[:, 1], (m + 0.5) * hy, rtol=0, atol=1e-12))
+               for m in range(3)]
+    assert per_row == [4, 5, 4]
+    assert grid.grid_properties(spec).a_s == pytest.approx(spec.L * spec.W / 13, rel=1e-14)
+
+
+@pytest.mark.parametrize("L, W", [(1e-2, 1e-2), (3e-3, 3e-3), (2.3e-3, 1.1e-3), (7e-4, 5.1e-3)])
+@pytest.mark.parametrize("rs, ov", [(0.05e-3, 3.0), (0.15e-3, 2.0), (0.25e-3, 1.5), (0.1e-3, 1.0)])
+def test_cells_tile_the_plate(rs, ov, L, W):
+    """N cells of area sqrt(3)/2 d^2 cover L*W up to rounding L to r0 and W to hy."""
+    if L < 2 * rs / ov or W < SQ3 * rs / ov:
+        pytest.skip("plate smaller than a cell")
+    spec = grid.GridSpec(rs=rs, ov=ov, L=L, W=W)
+    props = grid.grid_properties(spec)
+    r0 = rs / ov
+    d, hy = 2 * r0, SQ3 * r0
+    cell = SQ3 / 2 * d**2
+    assert props.cell_area == pytest.approx(cell, rel=1e-12)
+    bound = r0 / 2 * W + hy / 2 * L + r0 * hy / 4 + cell / 2
+    assert abs(props.N * cell - L * W) <= bound * (1 + 1e-9)
+    assert props.a_s * props.N == pytest.approx(L * W, rel=1e-14)
+
+
+def test_paper_plate_counts_in_expected_ranges():
+    counts = {(rs, ov): grid.grid_properties(grid.GridSpec(rs * 1e-3, ov, 1e-2, 1e-2)).N
+              for rs in (0.05, 0.10, 0.15, 0.25) for ov in (1.5, 2.0, 3.0)}
+    assert 4800 <= counts[0.15, 2.0] <= 5300          # 1 cm^2 / (sqrt(3)/2 * 0.15 mm^2) = 5132
+    assert all(800 <= counts[0.25, ov] <= 4500 for ov in (1.5, 2.0, 3.0))
+    assert all(24000 <= counts[0.05, ov] <= 110000 for ov in (1.5, 2.0, 3.0))
+    for rs in (0.05, 0.10, 0.15, 0.25):               # N grows with ov ...
+        assert counts[rs, 1.5] < counts[rs, 2.0] < counts[rs, 3.0]
+    for ov in (1.5, 2.0, 3.0):                        # ... and falls with rs
+        assert counts[0.05, ov] > counts[0.10, ov] > counts[0.15, ov] > counts[0.25, ov]
+
+
+def test_hundred_thousand_spheres_fast():
+    t = time.perf_counter()
+    n = len(grid.hex_centres(grid.GridSpec(rs=0.05e-3, ov=3.0, L=1e-2, W=1e-2)))
+    assert n > 100000
+    assert time.perf_counter() - t < 5.0
+
+
+# ---------------------------------------------------------------- lattice
+
+@pytest.mark.parametrize("rs, ov, L, W, x0, y0, top_z", [
+    (0.15e-3, 2.0, 3e-3, 3e-3, 0.0, 0.0, 0.0),
+    (0.25e-3, 1.5, 4.1e-3, 2.7e-3, -1e-3, 2e-3, 1e-3),
+    (0.05e-3, 3.0, 1e-3, 1.3e-3, 0.0, 0.0, -0.2e-3),
+])
+def test_lattice_neighbours_and_heights(rs, ov, L, W, x0, y0, top_z):
+    spec = grid.GridSpec(rs=rs, ov=ov, L=L, W=W, x0=x0, y0=y0, top_z=top_z)
+    c = grid.hex_centres(spec)
+    d = 2 * rs / ov
+    tree = cKDTree(c)
+    dist, _ = tree.query(c, k=2)
+    np.testing.assert_allclose(dist[:, 1], d, rtol=1e-9)        # nearest neighbour at d
+    counts = np.array([len(n) - 1 for n in tree.query_ball_point(c, d * (1 + 1e-6))])
+    assert counts.max() == 6
+    interior = ((c[:, 0] > x0 + 1.5 * d) & (c[:, 0] < x0 + L - 1.5 * d)
+                & (c[:, 1] > y0 + 1.5 * d) & (c[:, 1] < y0 + W - 1.5 * d))
+    assert interior.sum() > 0 and np.all(counts[interior] == 6)
+    assert np.all(counts[~interior] >= 2)
+    assert np.ptp(c[:, 2]) == 0.0                               # one layer
+    np.testing.assert_allclose(c[:, 2] + rs, top_z, rtol=0, atol=1e-15)  # tops at top_z
+    # centres inside the plate rectangle
+    assert np.all((c[:, 0] >= x0) & (c[:, 0] < x0 + L) & (c[:, 1] >= y0) & (c[:, 1] < y0 + W))
+
+
+def test_no_lattice_site_of_the_plate_missing():
+    """A larger plate with the same corner has the same lattice: cut to L x W it must
+    give exactly the small plate."""
+    spec = grid.GridSpec(rs=0.15e-3, ov=2.0, L=2.2e-3, W=1.9e-3, x0=0.3e-3, y0=-0.4e-3)
+    big = grid.hex_centres(grid.GridSpec(rs=0.15e-3, ov=2.0, L=4e-3, W=4e-3,
+                                         x0=0.3e-3, y0=-0.4e-3))
+    inside = big[(big[:, 0] < spec.x0 + spec.L) & (big[:, 1] < spec.y0 + spec.W)]
+    small = grid.hex_centres(spec)
+    assert len(small) == len(inside)
+    np.testing.assert_allclose(np.sort(small, axis=0), np.sort(inside, axis=0), atol=1e-15)
+
+
+def test_facing_down_mirrors():
+    kw = dict(rs=0.15e-3, ov=2.0, L=2e-3, W=2e-3, top_z=1.2e-3)
+    up = grid.hex_centres(grid.GridSpec(**kw))
+    down = grid.hex_centres(grid.GridSpec(**kw, facing="down"))
+    np.testing.assert_array_equal(up[:, :2], down[:, :2])
+    np.testing.assert_allclose(up[:, 2], 1.2e-3 - 0.15e-3, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(down[:, 2], 1.2e-3 + 0.15e-3, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(down[:, 2] - 1.2e-3, -(up[:, 2] - 1.2e-3), rtol=0, atol=1e-15)
+    assert grid.GridSpec(**kw).inward_sign == -1.0
+    assert grid.GridSpec(**kw, facing="down").inward_sign == 1.0
+    assert grid.grid_properties(grid.GridSpec(**kw, facing="down")) == \
+        grid.grid_properties(grid.GridSpec(**kw))
+
+
+# ---------------------------------------------------------------- trimming
+
+def test_trim_keeps_exactly_the_footprint():
+    spec = grid.GridSpec(rs=0.15e-3, ov=2.0, L=3e-3, W=3e-3)
+    c = grid.hex_centres(spec)
+    fp = (1.0e-3, 1.6e-3, 0.9e-3, 2.1e-3, 0.2e-3)
+    kept = grid.trim_to_footprint(c, *fp)
+    xmin, xmax, ymin, ymax, m = fp
+    expected = [tuple(p) for p in c
+                if xmin - m <= p[0] <= xmax + m and ymin - m <= p[1] <= ymax + m]
+    assert 0 < len(kept) < len(c)
+    assert sorted(map(tuple, kept)) == sorted(expected)
+    # margin 0: a smaller set, still all inside
+    k0 = grid.trim_to_footprint(c, *fp[:4])
+    assert len(k0) < len(kept)
+    assert np.all((k0[:, 0] >= xmin) & (k0[:, 0] <= xmax) & (k0[:, 1] >= ymin) & (k0[:, 1] <= ymax))
+
+
+def test_trim_bad_footprint():
+    c = np.zeros((3, 3))
+    with pytest.raises(ValueError, match="xmin <= xmax"):
+        grid.trim_to_footprint(c, 1.0, 0.0, 0.0, 1.0)
+    with pytest.raises(ValueError, match="margin"):
+        grid.trim_to_footprint(c, 0.0, 1.0, 0.0, 1.0, -0.1)
+
+
+# ---------------------------------------------------------------- bad input
+
+@pytest.mark.parametrize("kw, match", [
+    (dict(rs=0.0), "rs"), (dict(rs=-1e-4), "rs"), (dict(rs=float("nan")), "rs.*finite"),
+    (dict(ov=0.99), "ov"), (dict(ov=float("nan")), "ov"),
+    (dict(L=0.0), "L"), (dict(L=-1e-3), "L"), (dict(W=0.0), "W"),
+    (dict(L=float("nan")), "L.*finite"), (dict(W=float("inf")), "W.*finite"),
+    (dict(top_z=float("nan")), "top_z"), (dict(x0="abc"), "x0.*number"),
+    (dict(L=0.1e-3), "L.*too small"),            # d = 0.15 mm > L
+    (dict(W=0.12e-3), "W.*too small"),           # row spacing 0.13 mm > W
+    (dict(facing="sideways"), "facing"),
+])
+def test_bad_input(kw, match):
+    args = dict(rs=0.15e-3, ov=2.0, L=1e-3, W=1e-3)
+    args.update(kw)
+    with pytest.raises(ValueError, match=match):
+        grid.GridSpec(**args)
+
+
+def test_smallest_plate_holds_one_sphere():
+    spec = grid.GridSpec(rs=0.15e-3, ov=2.0, L=0.15e-3, W=SQ3 / 2 * 0.15e-3)
+    assert grid.grid_properties(spec).N == 1
+
+
+# ---------------------------------------------------------------- YADE
+
+@pytest.mark.parametrize("kw", [
+    dict(rs=0.15e-3, ov=2.0, L=2e-3, W=1.5e-3),
+    dict(rs=0.25e-3, ov=1.5, L=3.3e-3, W=2.9e-3, x0=-1e-3, y0=0.7e-3, top_z=2e-3),
+    dict(rs=0.1e-3, ov=3.0, L=1.2e-3, W=1.0e-3, top_z=1e-3, facing="down"),
+])
+def test_numpy_lattice_equals_yade_regular_hexa(yade_importable, kw):
+    spec = grid.GridSpec(**kw)
+    a = grid.hex_centres(spec)
+    b = grid.hex_centres_yade(spec)
+    assert a.shape == b.shape and len(a) > 10
+    scale = max(spec.L, spec.W, abs(spec.x0), abs(spec.y0), abs(spec.top_z))
+    key = lambda arr: arr[np.lexsort((arr[:, 0], arr[:, 1]))]
+    np.testing.assert_allclose(key(a), key(b), rtol=0, atol=1e-12 * scale)
+
+
+def test_build_and_add_grid(yade_importable):
+    from yade import utils
+    from yade.wrapper import Omega
+    spec = grid.GridSpec(rs=0.15e-3, ov=2.0, L=2e-3, W=2e-3, top_z=1e-3)
+    full, props = grid.build_grid(spec)
+    assert len(full) == props.N == len(grid.hex_centres(spec))
+    b = full[0]
+    assert b.shape.radius == pytest.approx(0.15e-3, rel=1e-15)
+    assert b.state.blockedDOFs == "xyzXYZ" and b.groupMask == masks.GRID
+    assert b.state.pos[2] + b.shape.radius == pytest.approx(1e-3, abs=1e-15)
+
+    trimmed, props_t = grid.build_grid(spec, trim=(0.5e-3, 1.0e-3, 0.5e-3, 1.0e-3, 0.1e-3))
+    assert 0 < len(trimmed) < props.N
+    assert props_t == props                                # a_s of the full plate
+    xy = np.array([tuple(t.state.pos)[:2] for t in trimmed])
+    assert np.all((xy >= 0.4e-3 - 1e-15) & (xy <= 1.1e-3 + 1e-15))
+
+    O = Omega()
+    O.reset()
+    try:
+        mat = O.materials.append(utils.defaultMaterial())
+        ids, props_a = grid.add_grid(spec, material=mat)
+        assert len(ids) == props.N == len(O.bodies) and props_a == props
+        assert all(O.bodies[i].material.id == mat for i in ids[:5])
+    finally:
+        O.reset()
