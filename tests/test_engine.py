@@ -204,3 +204,37 @@ def test_surface_spheres_never_interact_with_each_other_or_with_cutting_walls():
             assert not pair <= grid, f"grid-grid interaction {pair}"
             assert not (pair & grid and wall in pair), f"grid-wall interaction {pair}"
     assert touched, "grains must touch the grid"
+
+
+def test_moving_spheres_stay_inside_their_bounds_without_extra_collider_runs():
+    """When contacts are computed, every surface sphere lies inside the bound the collider
+    used, and the engine makes the collider run no more often than for a rigid grid
+    (+20 %, +1 run)."""
+    from yade import O
+    from yade.wrapper import PyRunner
+    import surfindent.reference as ref
+
+    def collider_runs(rigid):
+        s = rain.build(rigid=rigid, speed=5.0, hardness=0.01e9, layers=2)
+        outside = []
+
+        def check():
+            for i in s.grid_ids:
+                b = O.bodies[i]
+                r = b.shape.radius
+                lo = [b.state.pos[a] - r - b.bound.min[a] for a in range(3)]
+                hi = [b.bound.max[a] - b.state.pos[a] - r for a in range(3)]
+                if min(lo + hi) < -1e-15:
+                    outside.append((O.iter, i))
+        ref.ACTIVE["bounds"] = check
+        O.engines = O.engines[:2] + [PyRunner(iterPeriod=1, initRun=True, command=
+                                              "import surfindent.reference as r; r.ACTIVE['bounds']()")] + O.engines[2:]
+        O.run(1500, True)
+        moved = 0 if rigid else int((engine.surface_state(s.surface).plastic_disp > 0).sum())
+        return O.engines[1].numAction, outside, moved
+
+    rigid_runs, _, _ = collider_runs(rigid=True)
+    runs, outside, moved = collider_runs(rigid=False)
+    assert moved > 30, "many spheres must have moved"
+    assert outside == []
+    assert runs <= 1.2 * rigid_runs + 1

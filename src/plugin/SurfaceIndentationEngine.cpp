@@ -78,10 +78,12 @@ void SurfaceIndentationEngine::resetState()
 
 // BoundDispatcher gives a body that did not move since the last collider run a bound with
 // no sweep margin, so the first motion of a fixed sphere would trigger the collider again.
-// Right after a collider run (bound updated this step), shift the reference position by a
-// negligible length: the next run then sees a displacement and keeps a margin of at least
-// InsertionSortCollider.minSweepDistFactor*verletDist. NewtonIntegrator still triggers the
-// collider when the real displacement exceeds that margin, so bounds stay valid.
+// Right after a collider run (bound updated this step), for spheres in contact (the only
+// ones that can start to yield), shift the reference position by a negligible length: the
+// next run then sees a displacement and keeps a margin of at least
+// InsertionSortCollider.minSweepDistFactor*verletDist. Unloaded spheres keep tight bounds
+// (a margin on all of them would add many potential interactions). NewtonIntegrator still
+// triggers the collider when a real displacement exceeds the margin: bounds stay valid.
 void SurfaceIndentationEngine::keepBoundsMobile(const shared_ptr<Body>& b) const
 {
 	Bound* bound = b->bound.get();
@@ -89,6 +91,15 @@ void SurfaceIndentationEngine::keepBoundsMobile(const shared_ptr<Body>& b) const
 	const Real size = (bound->max - bound->min).maxCoeff();
 	if (!(size > 0) || math::isinf(size)) return;
 	bound->refPos = b->state->pos - 1e-9 * size * normal;
+}
+
+// The collider updates every body's bound when it runs: look at one surface sphere.
+bool SurfaceIndentationEngine::colliderRanThisStep() const
+{
+	const BodyContainer& bodies = *scene->bodies;
+	for (const int id : ids)
+		if (bodies.exists(id)) return bodies[id]->bound && bodies[id]->bound->lastUpdateIter == scene->iter;
+	return false;
 }
 
 void SurfaceIndentationEngine::action()
@@ -122,14 +133,13 @@ void SurfaceIndentationEngine::action()
 			sumDisp += plasticDisp[k];
 			continue;
 		}
-		const shared_ptr<Body>& b = bodies[id];
-		keepBoundsMobile(b);
-		State*     state = b->state.get();
-		const Real f     = scene->forces.getForce(id).dot(normal);
-		load[k]          = f;
-		yieldFlags[k]    = (f > threshold) ? 1 : 0;
+		const Real f  = scene->forces.getForce(id).dot(normal);
+		load[k]       = f;
+		yieldFlags[k] = (f > threshold) ? 1 : 0;
 		if (yieldFlags[k]) {
 			nYield++;
+			const shared_ptr<Body>& b     = bodies[id];
+			State*                  state = b->state.get();
 			Real fastest = 0; // fastest approach speed of a partner along the inward normal
 			for (const auto& idIntr : b->intrs) {
 				if (!idIntr.second->isReal() || !bodies.exists(idIntr.first)) continue;
@@ -144,6 +154,10 @@ void SurfaceIndentationEngine::action()
 			}
 		}
 		sumDisp += plasticDisp[k];
+	}
+	if (colliderRanThisStep()) {
+		for (long k = 0; k < n; k++)
+			if (bodies.exists(ids[k]) && !bodies[ids[k]]->intrs.empty()) keepBoundsMobile(bodies[ids[k]]);
 	}
 	numYielding       = nYield;
 	yieldArea         = areaPerSphere * nYield;

@@ -15,6 +15,7 @@ private:
 	void checkIds() const;
 	void resetState();
 	void keepBoundsMobile(const shared_ptr<Body>& b) const;
+	bool colliderRanThisStep() const;
 
 public:
 	void action() override;
