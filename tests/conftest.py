@@ -24,9 +24,9 @@ import yade  # noqa: E402,F401  (loads the plugins under the prefix)
 def fresh_scene():
     """Every test starts and ends with an empty YADE scene."""
     from yade import O
-    from surfindent import reference
+    from surfindent import pyhooks, reference
     O.reset()
-    reference.ACTIVE.clear()
     yield
     O.reset()
     reference.ACTIVE.clear()
+    pyhooks.HOOKS.clear()

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from surfindent import engine, masks, rain
+from surfindent import engine, masks, pyhooks, rain
 
 
 def run_recording(steps, probe=None, every=1):
@@ -60,12 +60,9 @@ def approach_probe(ids, normal):
 def test_displacement_is_dt_times_fastest_approach_speed():
     """Each step, a yielding sphere moves by dt * max approach speed, the others not at all."""
     from yade import O
-    from yade.wrapper import PyRunner
     s = rain.build()
     speeds = {}
-    probe = PyRunner(iterPeriod=1, initRun=True, command="import surfindent.reference as r; r.ACTIVE['probe']()")
-    import surfindent.reference as ref
-    ref.ACTIVE["probe"] = lambda: speeds.__setitem__(O.iter, approach_probe(s.grid_ids, s.normal))
+    probe = pyhooks.runner("probe", lambda: speeds.__setitem__(O.iter, approach_probe(s.grid_ids, s.normal)))
     O.engines = O.engines[:3] + [probe] + O.engines[3:]   # after contacts, before the rule
     before = np.zeros(len(s.grid_ids))
     checked_yielding = 0
@@ -211,8 +208,6 @@ def test_moving_spheres_stay_inside_their_bounds_without_extra_collider_runs():
     used, and the engine makes the collider run no more often than for a rigid grid
     (+20 %, +1 run)."""
     from yade import O
-    from yade.wrapper import PyRunner
-    import surfindent.reference as ref
 
     def collider_runs(rigid):
         s = rain.build(rigid=rigid, speed=5.0, hardness=0.01e9, layers=2)
@@ -226,9 +221,7 @@ def test_moving_spheres_stay_inside_their_bounds_without_extra_collider_runs():
                 hi = [b.bound.max[a] - b.state.pos[a] - r for a in range(3)]
                 if min(lo + hi) < -1e-15:
                     outside.append((O.iter, i))
-        ref.ACTIVE["bounds"] = check
-        O.engines = O.engines[:2] + [PyRunner(iterPeriod=1, initRun=True, command=
-                                              "import surfindent.reference as r; r.ACTIVE['bounds']()")] + O.engines[2:]
+        O.engines = O.engines[:2] + [pyhooks.runner("bounds", check)] + O.engines[2:]
         O.run(1500, True)
         moved = 0 if rigid else int((engine.surface_state(s.surface).plastic_disp > 0).sum())
         return O.engines[1].numAction, outside, moved

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import reference
+from . import pyhooks, reference
 
 BOTTOM = (0.0, 0.0, -1.0)  # inward normal of a bottom plate, free face up
 TOP = (0.0, 0.0, 1.0)      # inward normal of a top plate, free face down
@@ -41,10 +41,9 @@ def surface_engine(ids, hardness, area_per_sphere, normal=BOTTOM, label="surface
         return SurfaceIndentationEngine(ids=list(ids), hardness=hardness, areaPerSphere=area_per_sphere,
                                         normal=normal, label=label)
     if implementation == "reference":
-        from yade.wrapper import PyRunner
         rule = reference.ReferenceRule(ids, hardness, area_per_sphere, normal, label)
         reference.ACTIVE[label] = rule
-        return PyRunner(command=rule.command, iterPeriod=1, initRun=True, label=label)
+        return pyhooks.runner(label, rule.step)
     raise ValueError(f"implementation must be 'cpp' or 'reference', got {implementation!r}")
 
 

@@ -12,8 +12,7 @@ plate with its free face up). The load of a sphere is its total force projected 
 """
 import numpy as np
 
-# Rules driven by PyRunners, by label: a PyRunner's command is a string run in __main__,
-# so it finds its rule here (see ``command``).
+# The rules of the current scene, by label (read by engine.surface_state).
 ACTIVE = {}
 
 
@@ -100,8 +99,3 @@ class ReferenceRule:
                 self.plastic_work += f * dz
         self.yield_area = self.area_per_sphere * self.num_yielding
         self.indentation_volume = self.area_per_sphere * float(self.plastic_disp.sum())
-
-    @property
-    def command(self):
-        """PyRunner command that steps this rule."""
-        return f"import surfindent.reference as _r; _r.ACTIVE[{self.label!r}].step()"
