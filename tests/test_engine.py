@@ -44,7 +44,8 @@ def test_no_yield_below_threshold_and_yield_above():
 
 
 def approach_probe(ids, normal):
-    """Per sphere: the fastest approach speed of its partners along normal, from Python."""
+    """Per sphere: the fastest approach speed of its partners along normal relative to the
+    (resting) plate, from Python."""
     from yade import O, Vector3
     n = Vector3(*normal)
     fastest = []
@@ -52,19 +53,21 @@ def approach_probe(ids, normal):
         v = 0.0
         for intr in O.interactions.withBody(i):
             other = O.bodies[intr.id2 if intr.id1 == i else intr.id1]
-            v = max(v, (other.state.vel - O.bodies[i].state.vel).dot(n))
+            v = max(v, other.state.vel.dot(n))
         fastest.append(v)
     return np.array(fastest)
 
 
 def test_displacement_is_dt_times_fastest_approach_speed():
-    """Each step, a yielding sphere moves by dt * max approach speed, the others not at all."""
+    """Each step, a yielding sphere moves by dt * max approach speed, the others not at all;
+    positions follow the recorded plastic displacement."""
     from yade import O
     s = rain.build()
     speeds = {}
     probe = pyhooks.runner("probe", lambda: speeds.__setitem__(O.iter, approach_probe(s.grid_ids, s.normal)))
     O.engines = O.engines[:3] + [probe] + O.engines[3:]   # after contacts, before the rule
     before = np.zeros(len(s.grid_ids))
+    z0 = np.array([O.bodies[i].state.pos[2] for i in s.grid_ids])
     checked_yielding = 0
     for _ in range(500):
         it = O.iter
@@ -73,8 +76,11 @@ def test_displacement_is_dt_times_fastest_approach_speed():
         step = st.plastic_disp - before
         before = st.plastic_disp
         expected = np.where(st.yield_flags == 1, O.dt * speeds[it], 0.0)
-        np.testing.assert_allclose(step, expected, rtol=1e-12, atol=0)
+        # a difference of accumulated sums is exact to a few ulps of the sum
+        np.testing.assert_allclose(step, expected, rtol=1e-12, atol=8 * np.spacing(st.plastic_disp.max()))
         checked_yielding += int(np.sum(expected > 0))
+    z = np.array([O.bodies[i].state.pos[2] for i in s.grid_ids])
+    np.testing.assert_allclose(z0 - z, st.plastic_disp, rtol=1e-9, atol=1e-18)
     assert checked_yielding > 100, "the test must see many yielding steps"
 
 

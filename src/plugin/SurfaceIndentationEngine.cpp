@@ -48,6 +48,7 @@ void SurfaceIndentationEngine::checkScalars() const
 	if (!(hardness > 0) || math::isinf(hardness)) throw badInput("hardness must be set to a finite value > 0 [Pa]");
 	if (!(areaPerSphere > 0) || math::isinf(areaPerSphere)) throw badInput("areaPerSphere must be set to a finite value > 0 [m²]");
 	if (!isAxisUnitVector(normal)) throw badInput("normal must be a unit vector along a coordinate axis, e.g. (0,0,-1) or (0,0,1)");
+	if (!plateVelocity.allFinite()) throw badInput("plateVelocity must be finite [m/s]");
 }
 
 // An id must name a body that exists or existed (a deleted body's slot is tolerated and
@@ -118,10 +119,15 @@ void SurfaceIndentationEngine::action()
 	BodyContainer& bodies = *scene->bodies;
 	scene->forces.sync();
 
-	const long n       = (long)ids.size();
-	int        nYield  = 0;
-	Real       sumDisp = 0;
-	Real       work    = 0;
+	const long n = (long)ids.size();
+	if (!(plateVelocity == appliedPlateVelocity)) { // first step, after O.load, or changed by the user
+		for (const int id : ids)
+			if (bodies.exists(id)) bodies[id]->state->vel = plateVelocity;
+		appliedPlateVelocity = plateVelocity;
+	}
+	int  nYield  = 0;
+	Real sumDisp = 0;
+	Real work    = 0;
 #ifdef YADE_OPENMP
 #pragma omp parallel for schedule(static) reduction(+ : nYield, sumDisp, work)
 #endif
@@ -133,25 +139,26 @@ void SurfaceIndentationEngine::action()
 			sumDisp += plasticDisp[k];
 			continue;
 		}
-		const Real f  = scene->forces.getForce(id).dot(normal);
-		load[k]       = f;
-		yieldFlags[k] = (f > threshold) ? 1 : 0;
-		if (yieldFlags[k]) {
-			nYield++;
-			const shared_ptr<Body>& b     = bodies[id];
-			State*                  state = b->state.get();
-			Real fastest = 0; // fastest approach speed of a partner along the inward normal
-			for (const auto& idIntr : b->intrs) {
-				if (!idIntr.second->isReal() || !bodies.exists(idIntr.first)) continue;
-				const Real v = (bodies[idIntr.first]->state->vel - state->vel).dot(normal);
-				if (v > fastest) fastest = v;
-			}
-			const Real dz = dt * fastest;
-			if (dz > 0) {
-				state->pos += dz * normal;
+		const bool movedLastStep = yieldFlags[k];
+		const Real f             = scene->forces.getForce(id).dot(normal);
+		load[k]                  = f;
+		yieldFlags[k]            = (f > threshold) ? 1 : 0;
+		if (yieldFlags[k] || movedLastStep) {
+			State* state  = bodies[id]->state.get();
+			Real   flowed = 0; // plastic flow speed along the inward normal
+			if (yieldFlags[k]) {
+				nYield++;
+				for (const auto& idIntr : bodies[id]->intrs) { // fastest approaching partner
+					if (!idIntr.second->isReal() || !bodies.exists(idIntr.first)) continue;
+					const Real v = (bodies[idIntr.first]->state->vel - plateVelocity).dot(normal);
+					if (v > flowed) flowed = v;
+				}
+				const Real dz = dt * flowed;
 				plasticDisp[k] += dz;
 				work += f * dz;
 			}
+			// NewtonIntegrator moves the sphere by vel*dt: the contact laws see the motion.
+			state->vel = plateVelocity + flowed * normal;
 		}
 		sumDisp += plasticDisp[k];
 	}

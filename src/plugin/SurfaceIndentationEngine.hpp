@@ -11,6 +11,8 @@ class SurfaceIndentationEngine : public PartialEngine {
 private:
 	// Set by postLoad (construction with keywords, O.load): check ids at the next step.
 	bool idsNeedCheck = true;
+	// plateVelocity last written to all spheres (NaN: not yet, e.g. after O.load)
+	Vector3r appliedPlateVelocity = Vector3r(NaN, NaN, NaN);
 	void checkScalars() const;
 	void checkIds() const;
 	void resetState();
@@ -23,11 +25,13 @@ public:
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS(SurfaceIndentationEngine,PartialEngine,
 		"Plastic flow rule of an indentable surface made of fixed spheres (one layer on a hexagonal grid), after Suhr et al. (2024), eqs. 7-9.\n\n"
-		"Each step, after the contact forces and before NewtonIntegrator, for every sphere in :yref:`ids<PartialEngine.ids>`: the load is the component along :yref:`normal<SurfaceIndentationEngine.normal>` of the sphere's total force in the ForceContainer (the vector sum of its contact forces). If load > a_s*H the sphere yields and is moved along the inward normal by dt times the fastest approach speed of its contact partners, (v_partner - v_sphere).normal, or not at all if no partner approaches. No lateral motion, no area growth.\n\n"
+		"Each step, after the contact forces and before NewtonIntegrator, for every sphere in :yref:`ids<PartialEngine.ids>`: the load is the component along :yref:`normal<SurfaceIndentationEngine.normal>` of the sphere's total force in the ForceContainer (the vector sum of its contact forces). If load > a_s*H the sphere yields and moves along the inward normal by dt times the fastest approach speed of its contact partners relative to the plate, (v_partner - plateVelocity).normal, or not at all if no partner approaches. No lateral motion, no area growth.\n\n"
+		"The motion is given as a velocity that NewtonIntegrator integrates (so the contact laws see a moving sphere, not a teleported one): the engine sets the velocity of its spheres to plateVelocity plus their plastic flow speed every step. Move a plate through plateVelocity, not through its spheres' State.vel.\n\n"
 		"Surface spheres must be non-dynamic spheres; the engine keeps a small sweep margin on their bounds so that their motion does not make the collider run more often. Deleted spheres are skipped. The recorded state is per position in ids and is saved with the scene; setting ids to a list of another length resets it.",
 		((Real,hardness,NaN,,"Hardness H of the surface material [Pa]; must be > 0."))
 		((Real,areaPerSphere,NaN,,"Area of surface per sphere a_s = plate area / number of spheres [m²]; must be > 0."))
 		((Vector3r,normal,Vector3r(0,0,-1),,"Inward unit normal of the surface, along a coordinate axis: (0,0,-1) for a bottom plate with its free face up (load pushes spheres down), (0,0,1) for a top plate."))
+		((Vector3r,plateVelocity,Vector3r::Zero(),,"Rigid velocity of the whole surface [m/s], e.g. of a moving top plate; approach speeds are taken relative to it."))
 		((vector<Real>,plasticDisp,,Attr::readonly,"Plastic displacement of each sphere along the inward normal since the start, >= 0 [m], one per entry of ids."))
 		((vector<int>,yieldFlags,,Attr::readonly,"Yield flag y_i of each sphere in the last step (1: load > a_s*H), one per entry of ids."))
 		((vector<Real>,load,,Attr::readonly,"Inward normal load of each sphere in the last step, F_i.normal [N] (positive when pressed into the surface), one per entry of ids."))

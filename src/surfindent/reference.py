@@ -35,13 +35,15 @@ class ReferenceRule:
     ``yield_area`` [m²], ``plastic_work`` [J].
     """
 
-    def __init__(self, ids, hardness, area_per_sphere, normal=(0, 0, -1), label="surface"):
+    def __init__(self, ids, hardness, area_per_sphere, normal=(0, 0, -1), label="surface",
+                 plate_velocity=(0.0, 0.0, 0.0)):
         check_inputs(hardness, area_per_sphere, normal)
         self.ids = [int(i) for i in ids]
         self.hardness = float(hardness)
         self.area_per_sphere = float(area_per_sphere)
         self.normal = tuple(float(c) for c in normal)
         self.label = label
+        self.plate_velocity = tuple(float(c) for c in plate_velocity)
         n = len(self.ids)
         self.plastic_disp = np.zeros(n)
         self.yield_flags = np.zeros(n, dtype=int)
@@ -66,11 +68,16 @@ class ReferenceRule:
         self._checked = True
 
     def step(self):
-        """Apply the rule once, for the current step's forces (YADE's O)."""
+        """Apply the rule once, for the current step's forces (YADE's O).
+
+        Every sphere's velocity is set to plate_velocity plus its plastic flow speed along
+        the normal; NewtonIntegrator then moves it.
+        """
         from yade import O, Vector3
         if not self._checked:
             self._check_ids(O)
         n = Vector3(*self.normal)
+        plate = Vector3(*self.plate_velocity)
         threshold = self.area_per_sphere * self.hardness
         dt = O.dt
         self.num_yielding = 0
@@ -83,19 +90,16 @@ class ReferenceRule:
             f = O.forces.f(i).dot(n)
             self.load[k] = f
             self.yield_flags[k] = int(f > threshold)
-            if not self.yield_flags[k]:
-                continue
-            self.num_yielding += 1
-            fastest = 0.0
-            for intr in O.interactions.withBody(i):  # real interactions only
-                other = O.bodies[intr.id2 if intr.id1 == i else intr.id1]
-                if other is None:
-                    continue
-                fastest = max(fastest, (other.state.vel - b.state.vel).dot(n))
-            dz = dt * fastest
-            if dz > 0:
-                b.state.pos = b.state.pos + dz * n
+            flowed = 0.0
+            if self.yield_flags[k]:
+                self.num_yielding += 1
+                for intr in O.interactions.withBody(i):  # real interactions only
+                    other = O.bodies[intr.id2 if intr.id1 == i else intr.id1]
+                    if other is not None:
+                        flowed = max(flowed, (other.state.vel - plate).dot(n))
+                dz = dt * flowed
                 self.plastic_disp[k] += dz
                 self.plastic_work += f * dz
+            b.state.vel = plate + flowed * n
         self.yield_area = self.area_per_sphere * self.num_yielding
         self.indentation_volume = self.area_per_sphere * float(self.plastic_disp.sum())
