@@ -25,6 +25,7 @@ import shutil
 import subprocess
 import sys
 import tarfile
+import tempfile
 
 # Functions declared in newer headers that an older libyade may lack: (file, symbol as
 # printed by c++filt, regexes of the lines to drop when the symbol is missing).
@@ -130,7 +131,9 @@ def upstream(version):
 def download_orig(opts, version, dldir):
     """Download yade_<upstream>.orig.tar.* of a source version; return its path or None."""
     os.makedirs(dldir, exist_ok=True)
-    uris = run(["apt-get", *opts, "source", "--print-uris", f"yade={version}"], check=False, cwd=dldir)
+    # in an empty folder: apt leaves out of --print-uris the files already present
+    with tempfile.TemporaryDirectory() as empty:
+        uris = run(["apt-get", *opts, "source", "--print-uris", f"yade={version}"], check=False, cwd=empty)
     orig = [(name, size, sha) for name, size, sha in
             re.findall(r"'\S+'\s+(\S+\.orig\.tar\.\w+)\s+(\d+)\s+SHA256:([0-9a-f]{64})", uris.stdout)]
     if not orig:
@@ -166,7 +169,9 @@ def extract(tarball, dest):
             if len(parts) == 2 and parts[1].split("/", 1)[0] in ("core", "lib", "pkg") and (m.isfile() or m.isdir()):
                 m.name = parts[1]
                 members.append(m)
-        tar.extractall(tmp, members=members)
+        # Python >= 3.12 wants an explicit filter; 3.11.2 (Debian 12) has none
+        kw = {"filter": "data"} if hasattr(tarfile, "data_filter") else {}
+        tar.extractall(tmp, members=members, **kw)
     return tmp
 
 

@@ -89,6 +89,9 @@ def write_results(path, datasets, inputs, units=None, groups=None, scalars=None)
             for k, v in (scalars or {}).items():
                 f.attrs[k] = _attr(v)
             f.attrs[COMPLETE] = True
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)   # mkstemp makes 0600; give the usual file mode
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
