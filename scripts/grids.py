@@ -26,8 +26,6 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from surfindent import grid  # noqa: E402
 
-RS_MM = (0.05, 0.10, 0.15, 0.25)
-OV = (1.5, 2.0, 3.0)
 PLATE = 1e-2  # plate length and width [m]
 COLUMNS = ("rs_mm", "ov", "N", "a_s_mm2", "hd_mm", "phi_deg")
 
@@ -35,11 +33,10 @@ COLUMNS = ("rs_mm", "ov", "N", "a_s_mm2", "hd_mm", "phi_deg")
 def table(size=PLATE):
     """One row (dict, mm units) per grid, for a size x size plate [m]."""
     rows = []
-    for rs in RS_MM:
-        for ov in OV:
-            p = grid.grid_properties(grid.GridSpec(rs=rs * 1e-3, ov=ov, L=size, W=size))
-            rows.append(dict(rs_mm=rs, ov=ov, N=p.N, a_s_mm2=p.a_s * 1e6, hd_mm=p.hd * 1e3,
-                             phi_deg=p.phi_deg))
+    for rs, ov in grid.PAPER_GRIDS:
+        p = grid.grid_properties(grid.GridSpec(rs=rs, ov=ov, L=size, W=size))
+        rows.append(dict(rs_mm=round(rs * 1e3, 6), ov=ov, N=p.N, a_s_mm2=p.a_s * 1e6, hd_mm=p.hd * 1e3,
+                         phi_deg=p.phi_deg))
     return rows
 
 
@@ -64,13 +61,13 @@ def plot(rows, path, size=PLATE):
     panels = (("N", "number of spheres N [-]"), ("a_s_mm2", "area per sphere $a_s$ [mm$^2$]"),
               ("hd_mm", "valley depth $h_d$ [mm]"))
     for ax, (key, label) in zip(axes, panels):
-        for ov, marker in zip(OV, "osD"):
+        for ov, marker in zip(grid.PAPER_OV, "osD"):
             sel = [r for r in rows if r["ov"] == ov]
             ax.plot([r["rs_mm"] for r in sel], [r[key] for r in sel], marker=marker,
                     label=f"ov = {ov:g}")
         ax.set_xlabel("sphere radius $r_s$ [mm]")
         ax.set_ylabel(label)
-        ax.set_xticks(RS_MM)
+        ax.set_xticks([rs * 1e3 for rs in grid.PAPER_RS])
         ax.grid(True, which="both", alpha=0.3)
     axes[0].set_yscale("log")
     axes[0].legend()

@@ -31,13 +31,17 @@ def parse(argv):
     ap.add_argument("--hardness", type=float, default=1.7, help="hardness H > 0 [GPa] (default 1.7)")
     ap.add_argument("--radius", type=float, default=10.0, help="indenter radius R_p [mm] (default 10)")
     ap.add_argument("--elastic", action="store_true", help="rigid grid: no plastic flow")
+    ap.add_argument("--plane", action="store_true", help="smooth (Hertzian) plane instead of a grid")
+    ap.add_argument("--dt-safety", type=float, default=0.3,
+                    help="time step as a fraction of YADE's PWaveTimeStep, in (0, 1] (default 0.3)")
+    ap.add_argument("--quiet", action="store_true", help="no progress lines")
     ap.add_argument("--out", default=os.path.join(REPO, "out", "impact.h5"), help="HDF5 output file")
     ap.add_argument("--plot", default=None, help="PNG figure of the run (default: none)")
     args = ap.parse_args(argv)
     try:
         inputs = impact.ImpactInputs(rs=args.rs * 1e-3, ov=args.ov, velocity=args.velocity,
                                      hardness=args.hardness * 1e9, indenter_radius=args.radius * 1e-3,
-                                     elastic=args.elastic)
+                                     elastic=args.elastic, plane=args.plane, dt_safety=args.dt_safety)
     except ValueError as e:
         ap.error(str(e))
     return args, inputs
@@ -46,18 +50,21 @@ def parse(argv):
 def main(argv):
     args, inputs = parse(argv)
     start = time.time()
-    result = impact.run(inputs, progress=lambda it, rec: print(f"step {it}: displacement "
-                                                               f"{rec['displacement'][-1] * 1e3:.4f} mm, force "
-                                                               f"{rec['force'][-1]:.4g} N", flush=True))
+    def progress(it, rec):
+        print(f"step {it}: displacement {rec['displacement'][-1] * 1e3:.4f} mm, force {rec['force'][-1]:.4g} N, "
+              f"I_V {rec['indentation_volume'][-1] * 1e9:.4g} mm³", flush=True)
+    result = impact.run(inputs, progress=None if args.quiet else progress)
     wall = time.time() - start
-    theory = None if inputs.elastic else inputs.theory_volume()
+    theory = inputs.theory_volume() if inputs.plastic else None
     arrays = {k: result[k] for k in ("time", "displacement", "force", "indentation_volume", "yield_area",
                                      "velocity", "x", "y", "final_depth")}
     h5out.write_results(args.out, arrays, inputs=impact.inputs_dict(inputs), units=dict(
         time="s", displacement="m", force="N", indentation_volume="m^3", yield_area="m^2", velocity="m/s",
         x="m", y="m", final_depth="m"), scalars=dict(dt=result["dt"], steps=result["steps"],
-                                                       wall_time_s=wall, area_per_sphere=result["area_per_sphere"]))
-    print(f"{len(result['x'])} grid spheres, {result['steps']} steps of {result['dt']:.3g} s, {wall:.1f} s wall")
+                                                       wall_time_s=wall, area_per_sphere=result["area_per_sphere"],
+                                                       n_spheres=result["n_spheres"],
+                                                       plastic_work=result["plastic_work"]))
+    print(f"{result['n_spheres']} grid spheres, {result['steps']} steps of {result['dt']:.3g} s, {wall:.1f} s wall")
     print(f"max force {result['force'].max():.4g} N, max displacement {result['displacement'].max() * 1e3:.4f} mm")
     if theory is not None:
         iv = result["indentation_volume"][-1]

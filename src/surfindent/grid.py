@@ -60,6 +60,12 @@ from . import masks
 
 _TOL = 1e-9  # relative slack on the plate-size check and the edge rounding
 
+# The 12 grids studied in the paper, and the one chosen for all later work (SI units).
+PAPER_RS = (0.05e-3, 0.10e-3, 0.15e-3, 0.25e-3)
+PAPER_OV = (1.5, 2.0, 3.0)
+PAPER_GRIDS = tuple((rs, ov) for rs in PAPER_RS for ov in PAPER_OV)
+CHOSEN_GRID = (0.15e-3, 2.0)
+
 
 @dataclass(frozen=True)
 class GridSpec:
@@ -253,6 +259,14 @@ def trim_to_footprint(centres, xmin, xmax, ymin, ymax, margin=0.0):
     return c[footprint_mask(c, xmin, xmax, ymin, ymax, margin)]
 
 
+def disc_mask(centres, cx, cy, radius):
+    """Boolean mask of the centres within ``radius`` [m] of (cx, cy) (closed disc)."""
+    if not radius > 0:
+        raise ValueError(f"disc radius must be > 0, got {radius!r}")
+    c = np.asarray(centres, dtype=float)
+    return (c[:, 0] - cx)**2 + (c[:, 1] - cy)**2 <= radius**2
+
+
 def grid_properties(spec):
     """N, a_s, hd, phi, cell_area of the full plate (:class:`GridProperties`)."""
     n = len(hex_centres(spec))
@@ -260,13 +274,14 @@ def grid_properties(spec):
                           phi=valley_angle(spec.ov), cell_area=math.sqrt(3) / 2 * spec.d**2)
 
 
-def build_grid(spec, material=None, trim=None):
+def build_grid(spec, material=None, trim=None, disc=None):
     """Create (not append) the grid's YADE bodies.
 
     Each sphere: ``utils.sphere(centre, spec.rs, fixed=True, material=material,
     mask=masks.GRID)`` (``material=None``: YADE's default, the last material added).
     ``trim``: None for the full plate, or ``(xmin, xmax, ymin, ymax[, margin])`` [m] to
-    keep only the spheres whose centre lies in that rectangle grown by margin.
+    keep only the spheres whose centre lies in that rectangle grown by margin; ``disc``:
+    None, or ``(cx, cy, radius)`` [m] to keep only the centres within that disc.
     Returns ``(bodies, props)``; props (N, a_s, ...) always describe the full plate.
     """
     from yade import utils
@@ -276,17 +291,19 @@ def build_grid(spec, material=None, trim=None):
         if len(trim) not in (4, 5):
             raise ValueError(f"trim must be (xmin, xmax, ymin, ymax[, margin]), got {trim!r}")
         centres = trim_to_footprint(centres, *trim)
+    if disc is not None:
+        centres = centres[disc_mask(centres, *disc)]
     kw = {} if material is None else {"material": material}
     bodies = [utils.sphere(tuple(map(float, c)), spec.rs, fixed=True, mask=masks.GRID, **kw)
               for c in centres]
     return bodies, props
 
 
-def add_grid(spec, material=None, trim=None):
+def add_grid(spec, material=None, trim=None, disc=None):
     """Build the grid (see :func:`build_grid`), append it to ``O.bodies``.
 
     Returns ``(ids, props)``: the new body ids and the full plate's :class:`GridProperties`.
     """
     from yade.wrapper import Omega
-    bodies, props = build_grid(spec, material=material, trim=trim)
+    bodies, props = build_grid(spec, material=material, trim=trim, disc=disc)
     return list(Omega().bodies.append(bodies)), props

@@ -1,12 +1,19 @@
-"""Normal impact of a rigid-ish sphere on the indentable surface (spec section 5).
+"""Normal impact of a steel sphere on the indentable surface (spec section 5).
 
-The indenter (radius R_p, Table 1 steel) starts just above the grid's free face moving
-down at V, without gravity. The run ends when it has rebounded (moving up, no contact
-left; without gravity a stopped indenter is pushed off by the elastic contact). Recorded every ``record_every`` steps: time, indenter displacement
-(positive downward, from the first contact height), contact force on the indenter
-(positive upward, i.e. resisting), I_V, A_y, indenter velocity.
+The indenter (radius R_p, Table 1 steel) starts just above the surface moving down at V,
+without gravity. Three surfaces: the plastic grid (flow rule, hardness H), the rigid grid
+(``elastic``) and a smooth plane (``plane``: a Hertzian wall, the Hertz reference). The run
+ends when the indenter has rebounded (moving up, no contact left; without gravity a stopped
+indenter is pushed off by the elastic contact).
 
-Theory (eq. 10, elastic energy neglected): I_V = m V² / (2 H).
+Recorded every ``record_every`` steps: time, indenter displacement (positive downward, from
+the start, where it just touches), contact force on the indenter (positive upward, i.e.
+resisting), I_V, A_y, indenter velocity (z, positive up).
+
+Grid size: only the spheres that can be loaded are built, a disc around the impact point of
+radius 1.2 a + 4 d, with a the contact radius expected from theory (plastic: the cap of
+volume eq. 10, a = sqrt(2 R h); elastic: Hertz, a = sqrt(R delta_max)) and d the grid
+spacing. a_s is that of the full plate.
 """
 import math
 from dataclasses import asdict, dataclass
@@ -14,38 +21,45 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from . import engine as rule
-from . import masks, pyhooks, scene
+from . import masks, pyhooks, scene, theory
 from .grid import GridSpec, add_grid
 from .materials import IMPACT_STEEL
+
+PLANE_STEPS_PER_CONTACT = 5000
+RECORDED = ("time", "displacement", "force", "indentation_volume", "yield_area", "velocity")
 
 
 @dataclass(frozen=True)
 class ImpactInputs:
-    """rs [m], ov [-], velocity V [m/s], hardness H [Pa] (ignored when elastic),
-    indenter_radius R_p [m], elastic: rigid grid (no flow rule), plate: edge of the
-    square plate [m] (None: sized from theory), dt_safety: fraction of PWaveTimeStep."""
+    """rs [m], ov [-], velocity V [m/s], hardness H [Pa] (plastic grid only),
+    indenter_radius R_p [m]; elastic: rigid grid; plane: smooth plane instead of a grid;
+    dt_safety: time step as a fraction of YADE's PWaveTimeStep; record_every [steps]."""
     rs: float = 0.25e-3
     ov: float = 2.0
     velocity: float = 20.0
     hardness: float = 1.7e9
     indenter_radius: float = 0.01
     elastic: bool = False
-    plate: float = None
+    plane: bool = False
     dt_safety: float = 0.3
     record_every: int = 10
-    max_steps: int = 2_000_000
+    max_steps: int = 5_000_000
 
     def __post_init__(self):
         checks = [(self.rs > 0, "rs must be > 0"), (self.ov >= 1, "ov must be >= 1"),
                   (self.velocity > 0, "velocity must be > 0"),
-                  (self.elastic or self.hardness > 0, "hardness must be > 0"),
-                  (self.indenter_radius > 0, "indenter_radius must be > 0"),
-                  (self.plate is None or self.plate > 0, "plate must be > 0"),
+                  (self.hardness > 0, "hardness must be > 0"),
+                  (self.indenter_radius > 0, "indenter radius must be > 0"),
                   (0 < self.dt_safety <= 1, "dt_safety must be in (0, 1]"),
                   (self.record_every >= 1, "record_every must be >= 1")]
         for ok, msg in checks:
-            if not ok:
-                raise ValueError(f"impact: {msg}")
+            if not (ok and all(math.isfinite(v) for v in (self.rs, self.ov, self.velocity, self.hardness,
+                                                           self.indenter_radius, self.dt_safety))):
+                raise ValueError(f"impact: {msg}" if not ok else "impact: inputs must be finite")
+
+    @property
+    def plastic(self):
+        return not (self.elastic or self.plane)
 
     @property
     def mass(self):
@@ -54,65 +68,78 @@ class ImpactInputs:
 
     def theory_volume(self):
         """Eq. 10: I_V = m V² / (2H) [m³]."""
-        return self.mass * self.velocity**2 / (2.0 * self.hardness)
+        return theory.impact_volume(self.mass, self.velocity, self.hardness)
 
-    def plate_size(self):
-        """Plate edge [m]: given, or twice the contact radius sqrt(2 R h) of the ideal
-        plastic indent (h from I_V = pi R h², shallow cap) plus 6 grid spacings."""
-        if self.plate is not None:
-            return self.plate
-        volume = self.theory_volume() if not self.elastic else 0.0
-        h = math.sqrt(volume / (math.pi * self.indenter_radius)) if volume > 0 else 0.0
-        a = math.sqrt(2.0 * self.indenter_radius * h) if h > 0 else 0.1 * self.indenter_radius
-        return 2.0 * (1.3 * a + 6.0 * 2.0 * self.rs / self.ov)
+    def hertz(self):
+        """(delta_max [m], F_max [N], duration [s]) of the impact on a smooth plane."""
+        steel = IMPACT_STEEL
+        e_star = theory.effective_modulus(steel.young, steel.poisson, steel.young, steel.poisson)
+        return theory.hertz_impact(self.mass, self.indenter_radius, e_star, self.velocity)
+
+    def footprint_radius(self):
+        """Radius [m] of the disc of grid spheres built (see the module doc)."""
+        r = self.indenter_radius
+        if self.plastic:
+            a = math.sqrt(2.0 * r * theory.cap_depth(self.theory_volume(), r))
+        else:
+            a = math.sqrt(r * self.hertz()[0])
+        return 1.2 * a + 4.0 * 2.0 * self.rs / self.ov
 
 
 def build(inputs):
-    """Reset YADE's scene and build grid, indenter and engines. Returns (grid ids,
-    indenter id, surface engine or None, area per sphere)."""
+    """Reset YADE's current scene; build surface, indenter and engines.
+
+    Returns (grid ids (empty for the plane), indenter id, surface engine or None, a_s)."""
     from yade import O, utils
     O.resetThisScene()
-    size = inputs.plate_size()
-    spec = GridSpec(rs=inputs.rs, ov=inputs.ov, L=size, W=size, x0=-size / 2, y0=-size / 2, top_z=0.0)
     mat = IMPACT_STEEL.yade()
     O.materials.append(mat)
-    grid_ids, props = add_grid(spec, material=mat)
-    top = max(O.bodies[i].state.pos[2] + O.bodies[i].shape.radius for i in grid_ids)
-    ball = utils.sphere((0, 0, top + inputs.indenter_radius * (1 + 1e-6)), inputs.indenter_radius,
+    if inputs.plane:
+        O.bodies.append(utils.wall((0, 0, 0), axis=2, sense=1, material=mat, mask=masks.WALL))
+        grid_ids, a_s, top = [], float("nan"), 0.0
+    else:
+        radius = inputs.footprint_radius()
+        size = 2.0 * radius + 4.0 * inputs.rs
+        spec = GridSpec(rs=inputs.rs, ov=inputs.ov, L=size, W=size, x0=-size / 2, y0=-size / 2, top_z=0.0)
+        grid_ids, props = add_grid(spec, material=mat, disc=(0.0, 0.0, radius))
+        a_s = props.a_s
+        top = max(O.bodies[i].state.pos[2] + O.bodies[i].shape.radius for i in grid_ids)
+    ball = utils.sphere((0, 0, top + inputs.indenter_radius * (1 + 1e-9)), inputs.indenter_radius,
                         material=mat, mask=masks.GRAIN)
     ball.state.vel = (0, 0, -inputs.velocity)
     ball_id = O.bodies.append(ball)
-    surface = None if inputs.elastic else rule.surface_engine(grid_ids, inputs.hardness, props.a_s,
-                                                              rule.BOTTOM, label="surface")
+    surface = rule.surface_engine(grid_ids, inputs.hardness, a_s, rule.BOTTOM, label="surface") \
+        if inputs.plastic else None
     O.engines = scene.engines([surface] if surface is not None else [])
     O.dt = inputs.dt_safety * utils.PWaveTimeStep()
-    return grid_ids, ball_id, surface, props.a_s
+    if inputs.plane:  # only the indenter sets PWaveTimeStep: resolve the Hertz contact time instead
+        O.dt = min(O.dt, inputs.hertz()[2] / PLANE_STEPS_PER_CONTACT)
+    return grid_ids, ball_id, surface, a_s
 
 
 def run(inputs, progress=None):
-    """Build and run one impact; return a dict of arrays (SI units).
+    """Build and run one impact; return a dict of arrays and scalars (SI units).
 
     progress: optional callable(iteration, record dict), called every 1000 records.
     """
     from yade import O
     grid_ids, ball_id, surface, a_s = build(inputs)
     ball = O.bodies[ball_id]
-    z_first = ball.state.pos[2]
-    rec = {k: [] for k in ("time", "displacement", "force", "indentation_volume", "yield_area", "velocity")}
+    z_start = ball.state.pos[2]
+    rec = {k: [] for k in RECORDED}
     status = {"touched": False, "done": False}
 
-    def record():
-        st = rule.surface_state(surface) if surface is not None else None
+    def record():   # scalars only: this runs every few steps
         force = O.forces.f(ball_id)[2]
         rec["time"].append(O.time)
-        rec["displacement"].append(z_first - ball.state.pos[2])
+        rec["displacement"].append(z_start - ball.state.pos[2])
         rec["force"].append(force)
-        rec["indentation_volume"].append(st.indentation_volume if st else 0.0)
-        rec["yield_area"].append(st.yield_area if st else 0.0)
+        rec["indentation_volume"].append(surface.indentationVolume if surface is not None else 0.0)
+        rec["yield_area"].append(surface.yieldArea if surface is not None else 0.0)
         rec["velocity"].append(ball.state.vel[2])
         status["touched"] |= force != 0.0
         if status["touched"] and force == 0.0 and ball.state.vel[2] >= 0:
-            status["done"] = True   # rebounded (or stopped) and free of the surface
+            status["done"] = True
             O.pause()
         elif progress and len(rec["time"]) % 1000 == 0:
             progress(O.iter, rec)
@@ -122,15 +149,18 @@ def run(inputs, progress=None):
     if not status["done"]:
         raise RuntimeError(f"impact did not end within {inputs.max_steps} steps")
     out = {k: np.array(v) for k, v in rec.items()}
-    xy = np.array([[O.bodies[i].state.pos[0], O.bodies[i].state.pos[1]] for i in grid_ids])
-    depth = rule.surface_state(surface).plastic_disp if surface is not None else np.zeros(len(grid_ids))
-    out.update(x=xy[:, 0], y=xy[:, 1], final_depth=depth, area_per_sphere=a_s, dt=O.dt, steps=O.iter,
-               mass=inputs.mass)
+    xy = np.array([[O.bodies[i].state.pos[0], O.bodies[i].state.pos[1]] for i in grid_ids]).reshape(-1, 2)
+    st = rule.surface_state(surface) if surface is not None else None
+    out.update(x=xy[:, 0], y=xy[:, 1], final_depth=st.plastic_disp if st else np.zeros(len(grid_ids)),
+               area_per_sphere=a_s, dt=O.dt, steps=O.iter, mass=inputs.mass, n_spheres=len(grid_ids),
+               plastic_work=st.plastic_work if st else 0.0)
     return out
 
 
 def inputs_dict(inputs):
+    """The inputs as a flat dict, with the derived mass, footprint and theory values."""
     d = asdict(inputs)
-    d["plate"] = inputs.plate_size()
-    d["mass"] = inputs.mass
+    d.update(mass=inputs.mass, footprint_radius=inputs.footprint_radius(),
+             theory_volume=inputs.theory_volume(), hertz_delta_max=inputs.hertz()[0],
+             hertz_force_max=inputs.hertz()[1])
     return d

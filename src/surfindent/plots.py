@@ -25,16 +25,99 @@ def impact_summary(result, inputs, path, theory_volume=None):
     ax2.plot(t_us, result["yield_area"] * 1e6, color="tab:orange", lw=0.8, alpha=0.7)
     ax2.set_ylabel("yielding area $A_y$ [mm²]", color="tab:orange")
     depth_um = result["final_depth"] * 1e6
-    sc = ax[2].scatter(result["x"] * 1e3, result["y"] * 1e3, c=depth_um, s=6, cmap="viridis")
-    ax[2].set_aspect("equal")
-    ax[2].set_xlabel("x [mm]")
-    ax[2].set_ylabel("y [mm]")
-    ax[2].set_title(f"plastic depth, max {depth_um.max():.1f} µm")
-    fig.colorbar(sc, ax=ax[2], label="plastic depth [µm]")
-    mode = "elastic (rigid grid)" if inputs.elastic else f"H = {inputs.hardness / 1e9:g} GPa"
+    if len(depth_um):
+        sc = ax[2].scatter(result["x"] * 1e3, result["y"] * 1e3, c=depth_um, s=6, cmap="viridis")
+        ax[2].set_aspect("equal")
+        ax[2].set_xlabel("x [mm]")
+        ax[2].set_ylabel("y [mm]")
+        ax[2].set_title(f"plastic depth, max {depth_um.max():.1f} µm")
+        fig.colorbar(sc, ax=ax[2], label="plastic depth [µm]")
+    else:
+        ax[2].axis("off")
+        ax[2].text(0.5, 0.5, "smooth plane: no grid", ha="center", va="center")
+    if inputs.plane:
+        target = "a smooth plane (Hertz)"
+    else:
+        mode = f"H = {inputs.hardness / 1e9:g} GPa" if inputs.plastic else "rigid (elastic)"
+        target = f"a grid rs = {inputs.rs * 1e3:g} mm, ov = {inputs.ov:g}, {mode}"
     fig.suptitle(f"Impact of a steel sphere R = {inputs.indenter_radius * 1e3:g} mm at V = {inputs.velocity:g} m/s"
-                 f" on a grid rs = {inputs.rs * 1e3:g} mm, ov = {inputs.ov:g}, {mode}")
+                 f" on {target}")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
-    return np.nanmax(depth_um)
+    return float(np.max(depth_um)) if len(depth_um) else 0.0
+
+
+OV_COLORS = {1.5: "tab:blue", 2.0: "tab:orange", 3.0: "tab:green"}
+RS_MARKERS = "os^D"
+
+
+def impact_fig5(rows, curves, rs_values, ov_values, path):
+    """Paper Fig. 5: elastic path-force curves of the rigid grids, one panel per rs, with
+    the smooth plane (Hertz) in each. rows/curves from the impact summary."""
+    plane = [r for r in rows if r["sweep"] == "fig5" and r["plane"]]
+    fig, axes = plt.subplots(1, len(rs_values), figsize=(4.2 * len(rs_values), 4), sharey=True)
+    for ax, rs in zip(axes, rs_values):
+        for ov in ov_values:
+            sel = [r for r in rows if r["sweep"] == "fig5" and not r["plane"]
+                   and abs(r["rs_mm"] - rs * 1e3) < 1e-9 and r["ov"] == ov]
+            for r in sel:
+                d, f = curves[("fig5", r["name"])]
+                ax.plot(d * 1e3, f / 1e3, color=OV_COLORS.get(ov), label=f"grid ov = {ov:g}")
+        for r in plane:
+            d, f = curves[("fig5", r["name"])]
+            ax.plot(d * 1e3, f / 1e3, "k--", label="smooth plane (Hertz)")
+        ax.set_title(f"rs = {rs * 1e3:g} mm")
+        ax.set_xlabel("indenter displacement [mm]")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("contact force [kN]")
+    axes[0].legend(fontsize=8)
+    v = plane[0]["velocity"] if plane else float("nan")
+    fig.suptitle(f"Elastic impact at V = {v:g} m/s of a steel sphere R = 10 mm: rigid grids vs smooth plane")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def impact_fig6(rows, sweep, x_key, rs_values, ov_values, path):
+    """Paper Fig. 6a (x_key 'velocity') or 6b ('hardness_GPa'): final I_V of the 12 grids
+    against eq. 10, and the ratio I_V / eq. 10 against eq. 10's volume."""
+    from .impact import ImpactInputs
+    sel = [r for r in rows if r["sweep"] == sweep]
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(13, 4.8))
+    for rs, marker in zip(rs_values, RS_MARKERS):
+        for ov in ov_values:
+            pts = sorted((r[x_key], r["I_V_mm3"], r["I_V_theory_mm3"]) for r in sel
+                         if abs(r["rs_mm"] - rs * 1e3) < 1e-9 and r["ov"] == ov)
+            if not pts:
+                continue
+            x, iv, th = (np.array(c) for c in zip(*pts))
+            kw = dict(color=OV_COLORS.get(ov), marker=marker, ms=5, lw=0.8, label=f"rs {rs * 1e3:g} mm, ov {ov:g}")
+            ax.plot(x, iv, **kw)
+            ax2.plot(th, iv / th, **kw)
+    xs = np.array(sorted({r[x_key] for r in sel})) if sel else np.array([])
+    if len(xs):
+        grid_x = np.linspace(xs.min(), xs.max(), 200)
+        if x_key == "velocity":
+            h = sel[0]["hardness_GPa"] * 1e9
+            th = [ImpactInputs(velocity=v, hardness=h).theory_volume() * 1e9 for v in grid_x]
+            ax.set_xlabel("impact speed V [m/s]")
+            title = f"H = {h / 1e9:g} GPa"
+        else:
+            v = sel[0]["velocity"]
+            th = [ImpactInputs(velocity=v, hardness=h * 1e9).theory_volume() * 1e9 for h in grid_x]
+            ax.set_xlabel("hardness H [GPa]")
+            title = f"V = {v:g} m/s"
+        ax.plot(grid_x, th, "k--", lw=1.5, label=r"eq. 10: $mV^2/2H$")
+    ax.set_ylabel("final indentation volume $I_V$ [mm³]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    ax2.axhline(1, color="k", ls="--", lw=1)
+    ax2.axvline(20, color="grey", ls=":", lw=1)
+    ax2.set_xlabel("eq. 10 volume [mm³]")
+    ax2.set_ylabel("$I_V$ / eq. 10")
+    ax2.grid(alpha=0.3)
+    fig.suptitle(f"Plastic impact of a steel sphere R = 10 mm on the 12 grids, {title if len(xs) else ''}")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)

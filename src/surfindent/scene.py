@@ -1,5 +1,6 @@
 """Engine list shared by every scenario: Hertz-Mindlin contacts, masks, surface rule(s).
 
+Walls and facets are planes in Hertz's sense (infinite radius, ``hertzian=True``).
 Order of a step: reset forces, collide, contact forces (InteractionLoop), flow rule of each
 surface (needs this step's forces, moves spheres before integration), integrate.
 """
@@ -27,7 +28,8 @@ def engines(surface_engines=(), gravity=(0.0, 0.0, 0.0), restitution=None, dampi
         InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Wall_Aabb(), Bo1_Facet_Aabb()],
                               avoidSelfInteractionMask=masks.NO_SELF, verletDist=verlet_dist,
                               label="collider"),
-        InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom(), Ig2_Facet_Sphere_ScGeom()],
+        InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom(hertzian=True),
+                         Ig2_Facet_Sphere_ScGeom(hertzian=True)],
                         [ip2], [Law2_ScGeom_MindlinPhys_Mindlin()], label="contacts"),
         *surface_engines,
         NewtonIntegrator(gravity=gravity, damping=damping, label="newton"),
