@@ -1,7 +1,8 @@
 """Run an impact sweep (the paper's Figs. 5, 6a, 6b) as parallel YADE processes.
 
     python3 scripts/impact_sweep.py fig5|fig6a|fig6b|all [--jobs N] [--runs-dir DIR]
-                                    [--grids all|coarse] [--dry-run]
+                                    [--grids all|coarse|medium|finest] [--order longest|shortest]
+                                    [--dry-run]
 
 Each run is its own ``yade -n -x scripts/impact.py`` process (YADE's scene is a
 singleton), writing ``DIR/<sweep>/<run>.h5``. Runs whose file exists and is complete are
@@ -25,7 +26,10 @@ sys.path.insert(0, os.path.join(REPO, "src"))
 from surfindent import h5out, impact_sweeps  # noqa: E402
 from surfindent.grid import PAPER_GRIDS  # noqa: E402
 
-COARSE = tuple(g for g in PAPER_GRIDS if g[0] >= 0.15e-3)
+GRID_SETS = {"all": PAPER_GRIDS,
+             "coarse": tuple(g for g in PAPER_GRIDS if g[0] >= 0.15e-3),   # quick look
+             "medium": tuple(g for g in PAPER_GRIDS if g[0] >= 0.10e-3),
+             "finest": tuple(g for g in PAPER_GRIDS if g[0] < 0.10e-3)}    # rs = 0.05 mm: hours
 
 
 def run_one(run, path):
@@ -44,13 +48,16 @@ def main(argv):
     ap.add_argument("sweep", choices=impact_sweeps.SWEEPS + ("all",))
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="parallel YADE processes (default: cores)")
     ap.add_argument("--runs-dir", default=os.path.join(REPO, "out", "impact"), help="folder of the run files")
-    ap.add_argument("--grids", choices=("all", "coarse"), default="all",
-                    help="all 12 grids, or only rs >= 0.15 mm (quick look)")
+    ap.add_argument("--grids", choices=tuple(GRID_SETS), default="all",
+                    help="all 12 grids (default); coarse: rs >= 0.15 mm; medium: rs >= 0.10 mm; "
+                         "finest: rs = 0.05 mm only (disjoint sets can run as separate commands)")
+    ap.add_argument("--order", choices=("longest", "shortest"), default="longest",
+                    help="run the longest runs first (best use of the workers, default) or the shortest")
     ap.add_argument("--dry-run", action="store_true", help="list the runs to do, run nothing")
     args = ap.parse_args(argv)
     if args.jobs < 1:
         ap.error("--jobs must be >= 1")
-    grids = PAPER_GRIDS if args.grids == "all" else COARSE
+    grids = GRID_SETS[args.grids]
     sweeps = impact_sweeps.SWEEPS if args.sweep == "all" else (args.sweep,)
     todo, done = [], 0
     for sweep in sweeps:
@@ -61,7 +68,7 @@ def main(argv):
                 done += 1
             else:
                 todo.append((run, path))
-    todo.sort(key=lambda rp: -rp[0].cost())   # longest first: better use of the workers
+    todo.sort(key=lambda rp: -rp[0].cost() if args.order == "longest" else rp[0].cost())
     print(f"{done} runs already complete, {len(todo)} to do, {args.jobs} at a time", flush=True)
     if args.dry_run:
         for run, path in todo:
