@@ -7,7 +7,8 @@
 Each run is its own ``yade -n -x scripts/impact.py`` process (YADE's scene is a
 singleton), writing ``DIR/<sweep>/<run>.h5``. Runs whose file exists and is complete are
 skipped, so a killed sweep resumes where it stopped; an interrupted run leaves no file (the
-HDF5 writer renames a finished file into place). Progress, with an estimate of the time
+HDF5 writer renames a finished file into place). Several sweep commands may share a folder:
+a run being computed is marked by a lock file holding its process id. Progress, with an estimate of the time
 left, is printed after each run; each run's log is kept beside its file. The sweeps are
 defined in ``surfindent.impact_sweeps``. Use the same YADE_PREFIX as for single runs.
 """
@@ -32,8 +33,35 @@ GRID_SETS = {"all": PAPER_GRIDS,
              "finest": tuple(g for g in PAPER_GRIDS if g[0] < 0.10e-3)}    # rs = 0.05 mm: hours
 
 
+def claim(path):
+    """Take the run at ``path`` unless it is complete or another live process runs it (its
+    lock file names a live PID). Returns the lock path, or None to skip the run."""
+    lock = path[:-3] + ".lock"
+    if h5out.is_complete(path):
+        return None
+    try:
+        with open(lock) as f:
+            os.kill(int(f.read().strip()), 0)
+        return None                      # a live process holds it
+    except (OSError, ValueError):
+        pass                             # no lock, or a stale one from a killed sweep
+    with open(lock, "w") as f:
+        f.write(str(os.getpid()))
+    return lock
+
+
 def run_one(run, path):
-    """Run one impact process; return (run, seconds, error text or None)."""
+    """Run one impact process; return (run, seconds, error text or None, skipped)."""
+    lock = claim(path)
+    if lock is None:
+        return run, 0.0, None, True
+    try:
+        return (*run_process(run, path), False)
+    finally:
+        os.remove(lock)
+
+
+def run_process(run, path):
     start = time.time()
     log = path[:-3] + ".log"
     cmd = ["yade", "-n", "-x", os.path.join(REPO, "scripts", "impact.py"), *run.args(), "--out", path, "--quiet"]
@@ -78,11 +106,11 @@ def main(argv):
     with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
         futures = [pool.submit(run_one, run, path) for run, path in todo]
         for k, fut in enumerate(concurrent.futures.as_completed(futures), 1):
-            run, seconds, error = fut.result()
+            run, seconds, error, skipped = fut.result()
             cost_done += run.cost()
             elapsed = time.time() - start
             eta = elapsed * (cost_left / cost_done - 1) if cost_done else float("nan")
-            status = "ok" if error is None else f"FAILED ({error})"
+            status = "skipped (done or running elsewhere)" if skipped else "ok" if error is None else f"FAILED ({error})"
             print(f"[{k}/{len(todo)}] {run.sweep}/{run.name}: {seconds:.0f} s {status}; "
                   f"elapsed {elapsed / 60:.1f} min, about {eta / 60:.1f} min left", flush=True)
             if error:

@@ -29,3 +29,12 @@ class Material:
 
 # Table 1 (sphere impact): indenter and grid
 IMPACT_STEEL = Material("impact_steel", 400e9, 0.3, 0.5, 8000.0)
+
+# Table 2 (granular compression, calibration, crushing). Steel has two friction values:
+# STEEL (mu = 0.4) is the surface and plate material, so steel-sand contacts get 0.4
+# (YADE takes the smaller angle; sand has 0.5 or 0.7); BALL_STEEL (mu = 0.2) is the
+# indenting ball of the hardness test, so ball-surface steel-steel contacts get 0.2.
+GB_SAND = Material("GB_sand", 86.5e9, 0.3, 0.5, 2650.0)   # restitution e_n = 0.5
+AT_SAND = Material("AT_sand", 79.1e9, 0.3, 0.7, 2650.0)   # restitution e_n = 0.3
+STEEL = Material("steel", 200e9, 0.28, 0.4, 7833.0)
+BALL_STEEL = Material("ball_steel", 200e9, 0.28, 0.2, 7833.0)

@@ -12,10 +12,7 @@ import numpy as np
 from . import engine as rule
 from . import masks, scene
 from .grid import GridSpec, add_grid
-from .materials import Material
-
-STEEL = Material("steel", 200e9, 0.28, 0.4, 7833.0)
-GRAIN = Material("grain", 86.5e9, 0.3, 0.5, 2650.0)
+from .materials import GB_SAND, STEEL
 
 
 @dataclass
@@ -41,7 +38,7 @@ def build(rs=0.15e-3, ov=2.0, size=3e-3, grain_radius=0.1e-3, speed=10.0, hardne
     O.resetThisScene()
     spec = GridSpec(rs=rs, ov=ov, L=size, W=size, top_z=0.0, facing=facing)
     steel = STEEL.yade()
-    grain = GRAIN.yade()
+    grain = GB_SAND.yade()
     O.materials.append([steel, grain])
     grid_ids, props = add_grid(spec, material=steel)
     normal = (0.0, 0.0, spec.inward_sign)

@@ -1,0 +1,92 @@
+"""Simulated spherical indentation (spec section 7) against ideal plasticity."""
+import math
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+from surfindent import calibration, theory
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+@pytest.fixture(scope="module")
+def runs():
+    """Calibration runs on the chosen grid at three hardnesses, and one at half speed."""
+    out = {h: calibration.run(calibration.CalibrationInputs(hardness=h)) for h in (2.0e9, 2.5e9, 3.0e9)}
+    out["half"] = calibration.run(calibration.CalibrationInputs(hardness=2.5e9, speed_factor=0.5))
+    return out
+
+
+def test_depth_is_linear_in_load_above_the_onset_of_yielding(runs):
+    for h in (2.0e9, 2.5e9, 3.0e9):
+        r = runs[h]
+        sel = r["load"] >= 1000.0
+        f, d = r["load"][sel], r["depth"][sel]
+        slope, offset = np.polyfit(f, d, 1)
+        r2 = 1 - np.sum((d - (slope * f + offset))**2) / np.sum((d - d.mean())**2)
+        assert r2 > 0.99
+
+
+def test_depth_between_ideal_plasticity_and_ideal_plasticity_less_the_elastic_overlap(runs):
+    """Bounds derived from the rule. Let h_b be the ball's penetration below the original
+    tops and delta_y the Hertz overlap of a grid sphere against the ball at its yield load
+    a_s*H. Spheres yield where the penetration exceeds delta_y (disc a_y² = 2R(h_b - delta_y))
+    and carry at least a_s*H there, none carries much more, and the contact disc is
+    a² = 2R h_b. So 2 pi R H (h_b - delta_y) <= F <= 2 pi R H h_b, and with the plastic depth
+    at the centre h_b - delta_y:
+        F/(2 pi R H) - delta_y <= depth <= F/(2 pi R H).
+    Slack 2 %: the disc is counted in whole cells of a_s, and the load of a moving sphere
+    overshoots a_s*H by up to 0.2 % (the speed criterion)."""
+    for h in (2.0e9, 2.5e9, 3.0e9):
+        r = runs[h]
+        inputs = calibration.CalibrationInputs(hardness=h)
+        delta_y = inputs.yield_overlap(r["area_per_sphere"])
+        for f, d in zip(r["load"], r["depth"]):
+            if f >= 1000.0:
+                ideal = theory.ideal_plastic_depth(f, inputs.ball_radius, h)
+                assert 0.98 * (ideal - delta_y) <= d <= 1.02 * ideal, (h, f)
+
+
+def test_indent_diameter_against_ideal_plasticity(runs):
+    """The diameter of the plastically deformed region is bounded by the ideal contact
+    diameter 2 sqrt(2 R F/(2 pi R H)) and not smaller than 85 % of it at and above 2000 N."""
+    for h in (2.0e9, 2.5e9, 3.0e9):
+        r = runs[h]
+        for f, w in zip(r["load"], r["diameter"]):
+            ideal = 2 * math.sqrt(2 * calibration.BALL_RADIUS * theory.ideal_plastic_depth(f, calibration.BALL_RADIUS, h))
+            if f >= 2000.0:
+                assert 0.85 * ideal <= w <= 1.02 * ideal, (h, f)
+
+
+def test_depth_falls_with_hardness(runs):
+    d = [runs[h]["depth"] for h in (2.0e9, 2.5e9, 3.0e9)]
+    sel = runs[2.5e9]["load"] >= 500
+    assert np.all(d[0][sel] > d[1][sel]) and np.all(d[1][sel] > d[2][sel])
+
+
+def test_halving_the_ball_speed_changes_the_depth_by_at_most_2_percent(runs):
+    full, half = runs[2.5e9], runs["half"]
+    np.testing.assert_array_equal(full["load"], half["load"])
+    sel = full["load"] >= 1000
+    np.testing.assert_allclose(half["depth"][sel], full["depth"][sel], rtol=0.02)
+    assert half["speed"] == pytest.approx(0.5 * full["speed"])
+
+
+@pytest.mark.parametrize("kw, message", [
+    (dict(loads=(100, 500, 400)), "increasing"),
+    (dict(loads=(100, -5)), "> 0"),
+    (dict(plate=1e-3), "larger than the expected indent"),
+    (dict(hardness=0), "hardness"),
+    (dict(ov=0.5), "ov"),
+])
+def test_bad_input(kw, message):
+    with pytest.raises(ValueError, match=message):
+        calibration.CalibrationInputs(**kw)
+
+
+def test_script_refuses_bad_loads_before_simulating():
+    p = subprocess.run(["yade", "-n", "-x", os.path.join(ROOT, "scripts", "calibration.py"), "run", "--loads",
+                        "1000", "500", "--out", "/nonexistent/x.h5"], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 2 and "increasing" in p.stderr
