@@ -81,7 +81,32 @@ def summarize(runs_dir):
         w.writeheader()
         for r in rows:
             w.writerow({k: (f"{r[k]:.6g}" if isinstance(r[k], float) else r[k]) for k in COLUMNS})
-    print(f"{len(rows)} runs summarized into {SUMMARY} and impact_runs.csv")
+    write_deviation_table(rows)
+    print(f"{len(rows)} runs summarized into {SUMMARY}, impact_runs.csv and deviation_table.csv")
+
+
+DEVIATION_AT_MM3 = (5.0, 20.0, 40.0)
+
+
+def write_deviation_table(rows):
+    """Per grid: I_V / eq. 10 - 1 [%] at eq. 10 volumes of 5, 20 and 40 mm³, interpolated
+    linearly in the eq. 10 volume between the runs of fig6a (V varied) and, separately,
+    fig6b (H varied); empty where the runs do not bracket the volume."""
+    out = []
+    for sweep in ("fig6a", "fig6b"):
+        grids = sorted({(r["rs_mm"], r["ov"]) for r in rows if r["sweep"] == sweep})
+        for rs, ov in grids:
+            pts = sorted((r["I_V_theory_mm3"], r["deviation_percent"]) for r in rows
+                         if r["sweep"] == sweep and r["rs_mm"] == rs and r["ov"] == ov)
+            th, dev = np.array(pts).T
+            row = {"sweep": sweep, "rs_mm": rs, "ov": ov}
+            for v in DEVIATION_AT_MM3:
+                row[f"dev_at_{v:g}mm3_percent"] = f"{np.interp(v, th, dev):.2f}" if th.min() <= v <= th.max() else ""
+            out.append(row)
+    with open(os.path.join(RESULTS, "deviation_table.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(out[0]) if out else ["sweep"])
+        w.writeheader()
+        w.writerows(out)
 
 
 def load_summary():

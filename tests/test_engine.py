@@ -237,3 +237,34 @@ def test_moving_spheres_stay_inside_their_bounds_without_extra_collider_runs():
     assert moved > 30, "many spheres must have moved"
     assert outside == []
     assert runs <= 1.2 * rigid_runs + 1
+
+
+def test_two_engines_serve_a_bottom_and_a_top_plate_in_one_scene():
+    """A bottom and a top plate, each with its own engine, hit by mirrored grains: the two
+    engines keep separate states, and by symmetry the same indentation volume."""
+    from yade import O, utils
+    from surfindent import grid, scene
+    from surfindent.materials import GB_SAND, STEEL
+    O.reset()
+    steel, sand = STEEL.yade(), GB_SAND.yade()
+    O.materials.append([steel, sand])
+    gap = 2e-3
+    bottom, props = grid.add_grid(grid.GridSpec(rs=0.15e-3, ov=2, L=2e-3, W=2e-3, top_z=0.0), material=steel)
+    top, _ = grid.add_grid(grid.GridSpec(rs=0.15e-3, ov=2, L=2e-3, W=2e-3, top_z=gap, facing="down"),
+                           material=steel)
+    for x in (0.5e-3, 1.0e-3, 1.5e-3):
+        for y in (0.5e-3, 1.0e-3, 1.5e-3):
+            for z, vz in ((0.101e-3, -10.0), (gap - 0.101e-3, 10.0)):
+                b = utils.sphere((x, y, z), 0.1e-3, material=sand, mask=masks.GRAIN)
+                b.state.vel = (0, 0, vz)
+                O.bodies.append(b)
+    low = engine.surface_engine(bottom, 0.02e9, props.a_s, engine.BOTTOM, label="bottom")
+    high = engine.surface_engine(top, 0.02e9, props.a_s, engine.TOP, label="top")
+    O.engines = scene.engines([low, high])
+    O.dt = 0.3 * utils.PWaveTimeStep()
+    O.run(600, True)
+    a, b = engine.surface_state(low), engine.surface_state(high)
+    assert a.indentation_volume > 0
+    assert b.indentation_volume == pytest.approx(a.indentation_volume, rel=1e-9)
+    assert np.all(np.array([O.bodies[i].state.pos[2] for i in top]) >= gap + 0.15e-3 - 1e-12)
+    assert np.all(np.array([O.bodies[i].state.pos[2] for i in bottom]) <= -0.15e-3 + 1e-12)
