@@ -5,6 +5,7 @@
     yade -n -x scripts/calibration.py fit --measurements FILE.csv [--simulated FILE.h5]
                                           [--min-load N]
     yade -n -x scripts/calibration.py plot [--measurements FILE.csv] [--simulated FILE.h5] [--out FILE.png]
+    yade -n -x scripts/calibration.py synthetic [--hardness-true GPA]   # a labelled SYNTHETIC data set
 
 ``run`` simulates the R260 test (8.73 mm ball, loads 100..7500 N) once per hardness and
 writes an HDF5 file (one group per H) and a CSV beside it (hardness_GPa, load_N, depth_mm,
@@ -50,6 +51,11 @@ def parse(argv):
     f.add_argument("--measurements", required=True, help="CSV: load_N, depth_mm, diameter_mm, repetition")
     f.add_argument("--simulated", default=DEFAULT_H5, help="HDF5 of 'run'")
     f.add_argument("--min-load", type=float, default=2000.0, help="fit loads >= this [N] (default 2000)")
+    y = sub.add_parser("synthetic", help="make a SYNTHETIC measurement CSV (not measured data) for a known H")
+    y.add_argument("--hardness-true", type=float, default=2.3, help="H used to make the data [GPa] (default 2.3)")
+    y.add_argument("--repetitions", type=int, default=2, help="indents per load (default 2)")
+    y.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
+    y.add_argument("--out", default=os.path.join(RESULTS, "synthetic_measurements.csv"), help="CSV output")
     p = sub.add_parser("plot", help="draw Fig. 13")
     p.add_argument("--measurements", help="CSV of measurements to add (optional)")
     p.add_argument("--simulated", default=DEFAULT_H5, help="HDF5 of 'run'")
@@ -118,6 +124,34 @@ def fit(args):
         print(f"H from {quantity}: {res.hardness / 1e9:.3f} GPa, 95 % interval "
               f"[{res.ci_low / 1e9:.3f}, {res.ci_high / 1e9:.3f}] GPa ({res.n_points} points at >= "
               f"{args.min_load:g} N, residual RMS {res.residual_rms * 1e3:.4f} mm)")
+    print("(the interval reflects the scatter of the measurements only; interpolating between the simulated "
+          "H values adds about 1 % for a 0.5 GPa spacing)")
+
+
+def synthetic(args):
+    """Simulate the grid at a known H, turn each depth into a synthetic profilometer scan of
+    a spherical cap (3 µm roughness, tilt, offset, 500 nm resolution), and read the scans
+    back with the profilometry reader: the CSV is what a measurement campaign would give."""
+    from surfindent import profilometry, yadeenv
+    yadeenv.ensure_importable()
+    h_true = args.hardness_true * 1e9
+    r = calibration.run(calibration.CalibrationInputs(hardness=h_true))
+    rng = np.random.default_rng(args.seed)
+    rows = []
+    for load, depth in zip(r["load"], r["depth"]):
+        if depth < 5 * 3e-6:   # indents shallower than 5 Rq are not resolved in the scan
+            continue
+        for rep in range(1, args.repetitions + 1):
+            cloud = profilometry.synthetic_cloud(depth, ball_radius=calibration.BALL_RADIUS,
+                                                 tilt=tuple(rng.uniform(-0.02, 0.02, 2)), offset=rng.uniform(-1e-3, 1e-3),
+                                                 roughness_rq=3e-6, z_step=500e-9, seed=int(rng.integers(1 << 31)))
+            m = profilometry.analyse_indent(cloud.x, cloud.y, cloud.z)
+            rows.append(profilometry.Measurement(load, m.depth_fit, m.diameter, rep, "synthetic"))
+    profilometry.write_measurements_csv(args.out, rows, header=(
+        f"SYNTHETIC example, not measured: grid simulation at H = {args.hardness_true:g} GPa, depths turned into "
+        f"synthetic scans (3 um roughness, seed {args.seed}) and read back (depth = cap-fit depth, diameter = rim "
+        "at -Rq)"))
+    print(f"synthetic measurements (not measured data): {args.out}")
 
 
 def plot(args):
@@ -133,7 +167,7 @@ def plot(args):
 
 def main(argv):
     args = parse(argv)
-    {"run": run, "fit": fit, "plot": plot}[args.command](args)
+    {"run": run, "fit": fit, "synthetic": synthetic, "plot": plot}[args.command](args)
 
 
 if __name__ == "__main__":

@@ -90,3 +90,22 @@ def test_script_refuses_bad_loads_before_simulating():
     p = subprocess.run(["yade", "-n", "-x", os.path.join(ROOT, "scripts", "calibration.py"), "run", "--loads",
                         "1000", "500", "--out", "/nonexistent/x.h5"], capture_output=True, text=True, timeout=120)
     assert p.returncode == 2 and "increasing" in p.stderr
+
+
+def test_fit_recovers_the_hardness_of_data_simulated_with_it(runs):
+    """Depths simulated on the grid at H = 2.3 GPa, with 2 % seeded noise, two per load:
+    fitted against the runs at 2, 2.5 and 3 GPa, H comes back within 2 %. The 95 % interval
+    covers the measurement scatter only, not the interpolation between simulated H values
+    (about 1 % at this spacing: the grid depth is not exactly proportional to 1/H), so it is
+    only required to be narrow."""
+    from surfindent import hardness_fit
+    truth = calibration.run(calibration.CalibrationInputs(hardness=2.3e9))
+    rng = np.random.default_rng(7)
+    loads = np.repeat(truth["load"], 2)
+    depths = np.repeat(truth["depth"], 2) * (1 + 0.02 * rng.standard_normal(len(loads)))
+    curves = {h: (runs[h]["load"], runs[h]["depth"]) for h in (2.0e9, 2.5e9, 3.0e9)}
+    fit = hardness_fit.fit_hardness(loads, depths, curves, min_load=2000.0, relative=True)
+    assert fit.n_points == 2 * np.count_nonzero(truth["load"] >= 2000.0)
+    assert fit.hardness == pytest.approx(2.3e9, rel=0.02)
+    assert fit.ci_low < fit.hardness < fit.ci_high
+    assert fit.ci_high - fit.ci_low < 0.06 * fit.hardness
