@@ -15,17 +15,14 @@ The last line printed is
 (on one line). Targets: overhead_ratio <= 1.05, collider_ratio <= 1.2.
 """
 import argparse
+import inspect
 import os
 import sys
 import time
 
-
-def repo_src():
-    here = os.path.dirname(os.path.abspath(sys._getframe().f_code.co_filename))
-    return os.path.join(os.path.dirname(here), "src")
-
-
-sys.path.insert(0, repo_src())
+# Under `yade -x`, __file__ is /usr/bin/yade; the code object's filename is this script.
+_HERE = os.path.dirname(os.path.abspath(inspect.getsourcefile(lambda: 0) or sys.argv[0]))
+sys.path.insert(0, os.path.join(os.path.dirname(_HERE), "src"))
 from surfindent import yadeenv  # noqa: E402
 yadeenv.ensure_importable()
 from surfindent import engine, rain  # noqa: E402
