@@ -56,17 +56,27 @@ def read_run(path):
 
 
 def summarize(runs_dir):
+    """Summary of the run files, merged into the existing summary (a run file replaces the
+    summary's row of the same name), so that a sweep continued later, e.g. on the finest
+    grids only, adds to what was summarized before."""
     rows, curves, versions = [], {}, None
+    if os.path.exists(SUMMARY):
+        old_rows, old_curves = load_summary()
+        rows = old_rows
+        curves = {f"{sw}/{name}": dict(displacement=d, force=f) for (sw, name), (d, f) in old_curves.items()}
+        with h5py.File(SUMMARY, "r") as f:
+            versions = json.loads(f.attrs["runs_versions"])
     for sweep in impact_sweeps.SWEEPS:
         for path in sorted(glob.glob(os.path.join(runs_dir, sweep, "*.h5"))):
             if not h5out.is_complete(path):
                 continue
             row, curve, versions = read_run(path)
             row.update(sweep=sweep, name=os.path.basename(path)[:-3])
-            rows.append(row)
+            rows = [r for r in rows if (r["sweep"], r["name"]) != (sweep, row["name"])] + [row]
             curves[f"{sweep}/{row['name']}"] = curve
     if not rows:
         sys.exit(f"impact_figures: no complete run files under {runs_dir}: run scripts/impact_sweep.py first")
+    rows.sort(key=lambda r: (r["sweep"], r["name"]))
     os.makedirs(RESULTS, exist_ok=True)
     groups = {key: curve for key, curve in curves.items()}
     table = {c: np.array([r[c] for r in rows]) for c in COLUMNS if c not in ("sweep", "name")}
