@@ -53,29 +53,44 @@ RS_MARKERS = "os^D"
 
 
 def impact_fig5(rows, curves, rs_values, ov_values, path):
-    """Paper Fig. 5: elastic path-force curves of the rigid grids, one panel per rs, with
-    the smooth plane (Hertz) in each. rows/curves from the impact summary."""
+    """Paper Fig. 5: elastic path-force curves of the rigid grids, one column per rs, with
+    the smooth plane (Hertz) in each; top row linear, bottom row log-log (where the grid's
+    softer start, a single contact with R* ~ rs, shows). rows/curves from the summary."""
+    from matplotlib.lines import Line2D
     plane = [r for r in rows if r["sweep"] == "fig5" and r["plane"]]
-    fig, axes = plt.subplots(1, len(rs_values), figsize=(4.2 * len(rs_values), 4), sharey=True)
-    for ax, rs in zip(axes, rs_values):
-        for ov in ov_values:
-            sel = [r for r in rows if r["sweep"] == "fig5" and not r["plane"]
-                   and abs(r["rs_mm"] - rs * 1e3) < 1e-9 and r["ov"] == ov]
-            for r in sel:
-                d, f = curves[("fig5", r["name"])]
-                ax.plot(d * 1e3, f / 1e3, color=OV_COLORS.get(ov), label=f"grid ov = {ov:g}")
-        for r in plane:
-            d, f = curves[("fig5", r["name"])]
-            ax.plot(d * 1e3, f / 1e3, "k--", label="smooth plane (Hertz)")
-        ax.set_title(f"rs = {rs * 1e3:g} mm")
-        ax.set_xlabel("indenter displacement [mm]")
-        ax.grid(alpha=0.3)
-    axes[0].set_ylabel("contact force [kN]")
-    axes[0].legend(fontsize=8)
+
+    def draw(ax, d, f, log, **kw):
+        if log:   # loading branch, in contact
+            k = int(np.argmax(d)) + 1
+            d, f = d[:k], f[:k]
+            keep = (d > 0) & (f > 0)
+            d, f = d[keep], f[keep]
+        ax.plot(d * 1e3, f / 1e3, **kw)
+    fig, axes = plt.subplots(2, len(rs_values), figsize=(4.2 * len(rs_values), 7.5), sharey="row")
+    for col, rs in enumerate(rs_values):
+        for log, ax in enumerate(axes[:, col]):
+            for ov in ov_values:
+                for r in rows:
+                    if r["sweep"] == "fig5" and not r["plane"] and abs(r["rs_mm"] - rs * 1e3) < 1e-9 and r["ov"] == ov:
+                        draw(ax, *curves[("fig5", r["name"])], log, color=OV_COLORS.get(ov))
+            for r in plane:
+                draw(ax, *curves[("fig5", r["name"])], log, color="k", ls="--")
+            ax.grid(alpha=0.3, which="both")
+        axes[0, col].set_title(f"rs = {rs * 1e3:g} mm")
+        axes[1, col].set_xscale("log")
+        axes[1, col].set_yscale("log")
+        axes[1, col].set_xlim(1e-3, 1)
+        axes[1, col].set_ylim(1e-1, 5e3)
+        axes[1, col].set_xlabel("indenter displacement [mm]")
+    axes[0, 0].set_ylabel("contact force [kN]")
+    axes[1, 0].set_ylabel("contact force [kN] (log)")
+    handles = [Line2D([], [], color=OV_COLORS.get(ov), label=f"rigid grid, ov = {ov:g}") for ov in ov_values]
+    handles.append(Line2D([], [], color="k", ls="--", label="smooth plane (Hertz)"))
+    axes[0, 0].legend(handles=handles, fontsize=8, loc="upper left")
     v = plane[0]["velocity"] if plane else float("nan")
     fig.suptitle(f"Elastic impact at V = {v:g} m/s of a steel sphere R = 10 mm: rigid grids vs smooth plane")
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=110)
     plt.close(fig)
 
 
