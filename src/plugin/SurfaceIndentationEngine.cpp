@@ -79,10 +79,11 @@ void SurfaceIndentationEngine::resetState()
 
 // BoundDispatcher gives a body that did not move since the last collider run a bound with
 // no sweep margin, so the first motion of a fixed sphere would trigger the collider again.
-// Right after a collider run (bound updated this step), for spheres in contact (the only
-// ones that can start to yield), shift the reference position by a negligible length: the
+// Right after a collider run (bound updated this step), for spheres with an interaction,
+// real or potential (a grain or indenter is near: the only ones that can start to yield
+// before the next run), shift the reference position by a negligible length: the
 // next run then sees a displacement and keeps a margin of at least
-// InsertionSortCollider.minSweepDistFactor*verletDist. Unloaded spheres keep tight bounds
+// InsertionSortCollider.minSweepDistFactor*verletDist. Isolated spheres keep tight bounds
 // (a margin on all of them would add many potential interactions). NewtonIntegrator still
 // triggers the collider when a real displacement exceeds the margin: bounds stay valid.
 void SurfaceIndentationEngine::keepBoundsMobile(const shared_ptr<Body>& b) const
