@@ -35,11 +35,20 @@ COLUMNS = ("sweep", "name", "rs_mm", "ov", "velocity", "hardness_GPa", "elastic"
            "dt_s", "wall_s")
 
 
+def _decode(value):
+    """An attribute as h5out wrote it: JSON text for None, dicts and mixed lists."""
+    if isinstance(value, str):
+        try:
+            return json.loads(value)
+        except ValueError:
+            return value
+    return value
+
+
 def read_run(path):
     """Scalars and thinned curves of one run file."""
     with h5py.File(path, "r") as f:
-        inputs = {k: (json.loads(v) if isinstance(v, str) and v[:1] in "[{n" else v)
-                  for k, v in f["inputs"].attrs.items()}
+        inputs = {k: _decode(v) for k, v in f["inputs"].attrs.items()}
         disp, force = f["displacement"][()], f["force"][()]
         keep = np.unique(np.linspace(0, len(disp) - 1, min(len(disp), CURVE_POINTS)).astype(int))
         iv = float(f["indentation_volume"][-1])
