@@ -3,11 +3,9 @@ import os
 import subprocess
 import sys
 
-from surfindent import h5out, impact_sweeps
+from surfindent import batch, h5out, impact_sweeps
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(ROOT, "scripts"))
-import impact_sweep  # noqa: E402
 
 
 def test_a_complete_run_file_is_skipped_and_a_broken_one_redone(tmp_path):
@@ -25,10 +23,10 @@ def test_a_run_locked_by_a_live_process_is_left_to_it(tmp_path):
     path = str(tmp_path / "run.h5")
     with open(path[:-3] + ".lock", "w") as f:
         f.write(str(os.getpid()))          # this process is alive
-    assert impact_sweep.claim(path) is None
+    assert batch.claim(path) is None
     with open(path[:-3] + ".lock", "w") as f:
         f.write("999999999")               # no such process: a stale lock from a killed sweep
-    assert impact_sweep.claim(path) == path[:-3] + ".lock"
+    assert batch.claim(path) == path[:-3] + ".lock"
 
 
 def test_sweeps_span_the_required_volumes():
