@@ -1,0 +1,47 @@
+"""Make a settled sand sample for the granular compression (spec section 6).
+
+    yade -n -x scripts/make_sample.py [--preset full|small] [--sand GB|AT] [--seed N] [--out FILE.h5]
+
+Loose cloud of one GB grain's mass in fragments (data/sand_fragments_psd.csv), settled under
+gravity with friction 0.01, compacted by a plane to the preset's preload (full: 10 N on
+3 mm x 3 mm), settled again; saved to data/samples/<sand>_<preset>_seed<seed>.h5 unless
+--out is given. See surfindent.sample for the procedure and its parameters.
+"""
+import argparse
+import inspect
+import os
+import sys
+import time
+
+_HERE = os.path.dirname(os.path.abspath(inspect.getsourcefile(lambda: 0) or sys.argv[0]))
+sys.path.insert(0, os.path.join(os.path.dirname(_HERE), "src"))
+
+from surfindent import yadeenv  # noqa: E402
+
+yadeenv.ensure_importable()
+from surfindent import sample  # noqa: E402
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description="Make a settled sand sample for the granular compression.")
+    ap.add_argument("--preset", choices=sorted(sample.PRESETS), default="small",
+                    help="full: 3 mm box, one grain's mass, 10 N; small: 1 mm box, 1/9 of it (default small)")
+    ap.add_argument("--sand", choices=sorted(sample.SANDS), default="GB", help="sand type (default GB)")
+    ap.add_argument("--seed", type=int, default=1, help="seed of the loose cloud (default 1)")
+    ap.add_argument("--out", default=None, help="HDF5 file (default data/samples/<sand>_<preset>_seed<seed>.h5)")
+    ap.add_argument("--quiet", action="store_true", help="no progress lines")
+    args = ap.parse_args(argv)
+    prep = sample.PrepInputs(preset=args.preset, sand=args.sand, seed=args.seed)
+    out = args.out or sample.default_path(args.preset, args.sand, args.seed)
+    start = time.time()
+    made = sample.prepare(prep, progress=None if args.quiet else lambda m: print(f"{time.time() - start:7.0f} s  {m}",
+                                                                             flush=True))
+    made["wall_time_s"] = time.time() - start
+    sample.save(out, made, prep)
+    print(f"{made['n_grains']} spheres, solid fraction {made['solid_fraction']:.3f} below the plane at "
+          f"{made['plane_z'] * 1e3:.4f} mm (plane force {made['plane_force']:.3g} N), {made['wall_time_s']:.0f} s")
+    print(f"sample: {out}")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

@@ -1,0 +1,165 @@
+"""Figures of the granular compression, drawn from its HDF5 files (axes in mm, N, mm³, µm).
+
+``compression_run``: one run (force, I_V and A_y against path, final histograms, depth map).
+``paper_figure``: the paper's Fig. 9 (elastic) or Fig. 10 (plastic) from a set of runs.
+"""
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from . import granular_stats  # noqa: E402
+
+
+def read_run(path):
+    """Dict of a compression file: curves, snapshots, inputs (attrs) and scalars."""
+    import h5py
+    out = {}
+    with h5py.File(path, "r") as f:
+        for k, v in f.items():
+            if isinstance(v, h5py.Dataset):
+                out[k] = v[()]
+        out["snapshots"] = {k: v[()] for k, v in f["snapshots"].items()}
+        out["inputs"] = dict(f["inputs"].attrs)
+        out["scalars"] = dict(f.attrs)
+    return out
+
+
+def label(run):
+    inp = run["inputs"]
+    if inp["mode"] == "plane":
+        return "smooth plane"
+    return f"rs {inp['rs'] * 1e3:g} mm, ov {inp['ov']:g}"
+
+
+def _contacts_bars(ax, hist, title):
+    k = np.arange(len(hist))
+    ax.bar(k[1:], hist[1:], color="tab:blue")
+    ax.set_xlabel("grain contacts per surface sphere")
+    ax.set_ylabel("surface spheres")
+    ax.set_title(title, fontsize=9)
+    ax.set_xlim(0.3, max(2, int(np.max(np.nonzero(hist)[0], initial=1))) + 0.7)
+
+
+def _angle_bars(ax, hist, edges, title):
+    centres = 0.5 * (edges[1:] + edges[:-1])
+    total = max(1, int(np.sum(hist)))
+    ax.bar(centres, np.asarray(hist) / total, width=np.diff(edges) * 0.9, color="tab:green")
+    ax.set_xlabel("contact normal angle [deg] (90 = vertical)")
+    ax.set_ylabel("share of contacts")
+    ax.set_title(title, fontsize=9)
+
+
+def compression_run(h5_path, png_path):
+    """Six panels of one run; saves a PNG."""
+    run = read_run(h5_path)
+    snaps = run["snapshots"]
+    fig, ax = plt.subplots(2, 3, figsize=(15, 8.5))
+    path_mm = run["path"] * 1e3
+    ax[0, 0].plot(path_mm, run["force"], label="plane")
+    ax[0, 0].plot(path_mm, run["floor_force"], lw=0.8, alpha=0.7, label="surface")
+    ax[0, 0].set_xlabel("loading path [mm]")
+    ax[0, 0].set_ylabel("force [N]")
+    ax[0, 0].legend()
+    ax[0, 1].plot(path_mm, run["indentation_volume"] * 1e9, label="$I_V$")
+    ax[0, 1].set_xlabel("loading path [mm]")
+    ax[0, 1].set_ylabel("indentation volume [mm³]")
+    twin = ax[0, 1].twinx()
+    twin.plot(path_mm, run["yield_area"] * 1e6, color="tab:orange", lw=0.8)
+    twin.set_ylabel("yielding area $A_y$ [mm²]", color="tab:orange")
+    ax[0, 2].semilogy(path_mm, run["inertial_number"], label="inertial number")
+    ax[0, 2].semilogy(path_mm, run["dt"] / run["dt"].max(), label="dt / max dt")
+    ax[0, 2].set_xlabel("loading path [mm]")
+    ax[0, 2].legend()
+    ax[0, 2].set_title("quasi-static control", fontsize=9)
+    if len(snaps["path"]):
+        last = -1
+        if run["inputs"]["mode"] != "plane":
+            _contacts_bars(ax[1, 0], snaps["contacts_hist"][last], f"at path {snaps['path'][last] * 1e3:.3f} mm")
+        else:
+            ax[1, 0].axis("off")
+        _angle_bars(ax[1, 1], snaps["angle_hist"][last], snaps["angle_edges_deg"], "granular-surface contacts")
+        depth = snaps["depth"][last] * 1e6
+        if depth.size and run["inputs"]["mode"] == "plastic":
+            sc = ax[1, 2].scatter(run["grid_x"] * 1e3, run["grid_y"] * 1e3, c=depth, s=8, cmap="viridis")
+            ax[1, 2].set_aspect("equal")
+            ax[1, 2].set_xlabel("x [mm]")
+            ax[1, 2].set_ylabel("y [mm]")
+            fig.colorbar(sc, ax=ax[1, 2], label="plastic depth [µm]")
+        else:
+            ax[1, 2].axis("off")
+    inp = run["inputs"]
+    fig.suptitle(f"compression, {inp['sand']} sand ({inp['n_grains']} spheres), {label(run)}, {inp['mode']}"
+                 + (f", H = {inp['hardness'] / 1e9:g} GPa" if inp["mode"] == "plastic" else ""))
+    fig.tight_layout()
+    fig.savefig(png_path, dpi=110)
+    plt.close(fig)
+
+
+def paper_figure(runs, png_path, plastic):
+    """Fig. 9 (elastic: the grids and the plane) or Fig. 10 (plastic) from read_run dicts.
+
+    Top row: force-path curves (and, plastic, I_V and A_y against path); middle row: the
+    final contacts-per-sphere histogram per rs (one colour per ov); bottom row: the final
+    normal-angle distribution per rs."""
+    grids = [r for r in runs if r["inputs"]["mode"] != "plane"]
+    rs_values = sorted({float(r["inputs"]["rs"]) for r in grids})
+    ov_values = sorted({float(r["inputs"]["ov"]) for r in grids})
+    ncol = max(3, len(rs_values))
+    fig, ax = plt.subplots(3, ncol, figsize=(4.2 * ncol, 11))
+    colours = dict(zip(ov_values, ("tab:blue", "tab:orange", "tab:green", "tab:red")))
+    styles = dict(zip(rs_values, ("-", "--", "-.", ":")))
+    top = ax[0]
+    for r in runs:
+        if r["inputs"]["mode"] == "plane":
+            top[0].plot(r["path"] * 1e3, r["force"], color="k", lw=2, label="smooth plane")
+            continue
+        c, s = colours[float(r["inputs"]["ov"])], styles[float(r["inputs"]["rs"])]
+        top[0].plot(r["path"] * 1e3, r["force"], color=c, ls=s, lw=1, label=label(r))
+        if plastic:
+            top[1].plot(r["path"] * 1e3, r["indentation_volume"] * 1e9, color=c, ls=s, lw=1)
+            top[2].plot(r["path"] * 1e3, r["yield_area"] * 1e6, color=c, ls=s, lw=1)
+    top[0].set_xlabel("loading path [mm]")
+    top[0].set_ylabel("force [N]")
+    top[0].legend(fontsize=6, ncol=2)
+    if plastic:
+        top[1].set_ylabel("indentation volume $I_V$ [mm³]")
+        top[2].set_ylabel("yielding area $A_y$ [mm²]")
+        for a in top[1:3]:
+            a.set_xlabel("loading path [mm]")
+    else:
+        top[1].axis("off")
+        top[2].axis("off")
+    for a in top[3:]:
+        a.axis("off")
+    width = 0.8 / max(1, len(ov_values))
+    for j, rs in enumerate(rs_values):
+        for r in grids:
+            if float(r["inputs"]["rs"]) != rs:
+                continue
+            ov = float(r["inputs"]["ov"])
+            hist = r["snapshots"]["contacts_hist"][-1]
+            k = np.arange(len(hist))
+            shift = (ov_values.index(ov) - (len(ov_values) - 1) / 2) * width
+            ax[1, j].bar(k[1:] + shift, hist[1:], width=width, color=colours[ov], label=f"ov {ov:g}")
+            edges = r["snapshots"]["angle_edges_deg"]
+            h = r["snapshots"]["angle_hist"][-1]
+            ax[2, j].step(0.5 * (edges[1:] + edges[:-1]), h / max(1, h.sum()), where="mid", color=colours[ov],
+                          label=f"ov {ov:g}")
+        ax[1, j].set_title(f"rs = {rs * 1e3:g} mm", fontsize=10)
+        ax[1, j].set_xlabel("grain contacts per surface sphere")
+        ax[1, j].set_ylabel("surface spheres")
+        ax[1, j].set_xlim(0.3, granular_stats.MAX_CONTACTS // 2)
+        ax[1, j].legend(fontsize=7)
+        ax[2, j].set_xlabel("contact normal angle [deg] (90 = vertical)")
+        ax[2, j].set_ylabel("share of contacts")
+        ax[2, j].legend(fontsize=7)
+    for j in range(len(rs_values), ncol):
+        ax[1, j].axis("off")
+        ax[2, j].axis("off")
+    fig.suptitle(("Fig. 10: plastic compression, H = 5 GPa" if plastic else "Fig. 9: elastic compression")
+                 + " (histograms at the end of the loading path)")
+    fig.tight_layout()
+    fig.savefig(png_path, dpi=110)
+    plt.close(fig)

@@ -1,0 +1,183 @@
+"""Granular compression on the committed small GB sample (1 mm box, ~1,800 spheres).
+
+The loading path is shortened to PATH and the plate driven at the inertial number 1e-2
+(ten times the production value) so that the tests take minutes: they check relations that
+hold at any quasi-static speed; rate independence is measured by scripts/bench_compression.py.
+Hardness and grid are chosen so that spheres yield well within the path (rs = 0.25 mm,
+ov = 2: a_s H = 11 N at 0.2 GPa).
+"""
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+import pytest
+
+from surfindent import compression, granular_stats, sample
+from surfindent import engine as rule
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+SAMPLE = sample.default_path("small", "GB", 1)
+PATH = 0.03e-3
+GRID = dict(rs=0.25e-3, ov=2.0)
+HARDNESS = 0.2e9
+INERTIAL = 1e-2
+
+
+def run(mode, **kw):
+    inputs = compression.CompressionInputs(sample=SAMPLE, mode=mode, hardness=HARDNESS, loading_path=PATH,
+                                           inertial=INERTIAL, **dict(GRID, **kw))
+    c = compression.Compression(inputs)
+    c.run()
+    return c
+
+
+@pytest.fixture(scope="module")
+def elastic():
+    return run("elastic").results()[0]
+
+
+@pytest.fixture(scope="module")
+def plastic_run():
+    """A plastic run, with a check of every sphere's load every 10 steps (the run's own
+    PyRunner slot is reused by adding a checker after it)."""
+    from yade import O
+    inputs = compression.CompressionInputs(sample=SAMPLE, mode="plastic", hardness=HARDNESS, loading_path=PATH,
+                                           inertial=INERTIAL, **GRID)
+    c = compression.Compression(inputs)
+    checks = {"max_ratio": 0.0, "yield_steps": 0, "lowest_grain_gap": np.inf}
+    original_register = c._register_hooks
+
+    def register_with_checker():
+        original_register()
+        from surfindent import pyhooks
+
+        def check():
+            st = rule.surface_state(c.sc.surface)
+            y = st.yield_flags.astype(bool)
+            if y.any():
+                checks["yield_steps"] += 1
+                carried = st.load[y].sum()
+                checks["max_ratio"] = max(checks["max_ratio"], carried / (y.sum() * c.sc.area_per_sphere * HARDNESS))
+            if O.iter % 500 == 0:
+                z_grid = min(O.bodies[i].state.pos[2] for i in c.sc.grid_ids)
+                z_grain = min(O.bodies[i].state.pos[2] for i in c.sc.grain_ids)
+                checks["lowest_grain_gap"] = min(checks["lowest_grain_gap"], z_grain - z_grid)
+        O.engines = O.engines + [pyhooks.runner("test_checker", check, iter_period=10)]
+    c._register_hooks = register_with_checker
+    c.run()
+    # the scene is reset after each test: take what the tests need now
+    z_grid = min(O.bodies[i].state.pos[2] for i in c.sc.grid_ids)
+    checks["final_grain_gap"] = min(O.bodies[i].state.pos[2] for i in c.sc.grain_ids) - z_grid
+    counts, angles = c.contacts()
+    grid, grains = set(c.sc.grid_ids), set(c.sc.grain_ids)
+    checks["direct_contacts"] = sum(1 for i in O.interactions if i.isReal and (
+        (i.id1 in grid and i.id2 in grains) or (i.id2 in grid and i.id1 in grains)))
+    checks["counted"] = (int(counts.sum()), len(angles))
+    c.final = c.results()
+    return c, checks
+
+
+def test_force_grows_with_path(elastic):
+    path, force = elastic["path"], elastic["force"]
+    quarters = [force[np.searchsorted(path, f * PATH)] for f in (0.25, 0.5, 0.75)] + [force[-1]]
+    assert all(b > a for a, b in zip(quarters, quarters[1:])), quarters
+    assert path[-1] == pytest.approx(PATH, rel=1e-5)   # the last period lands on it; dt may change within it
+
+
+def test_plastic_force_stays_below_elastic_once_yielding(elastic, plastic_run):
+    c, _ = plastic_run
+    e, p = elastic, c.final[0]
+    assert p["yield_area"].max() > 0, "no sphere yielded: the test needs a softer surface"
+    start = p["path"][np.argmax(p["yield_area"] > 0)]
+    # at the onset both runs carry the same force up to the run-to-run scatter of a granular
+    # packing (0.2 % measured); compare over the second half of the path after the onset
+    grid = np.linspace(start + 0.5 * (PATH - start), PATH, 50)
+    fe, fp = np.interp(grid, e["path"], e["force"]), np.interp(grid, p["path"], p["force"])
+    assert np.all(fp < fe)
+    assert fp[-1] < 0.97 * fe[-1]
+
+
+def test_indentation_volume_grows_monotonically(plastic_run):
+    iv = plastic_run[0].final[0]["indentation_volume"]
+    assert iv[-1] > 0 and np.all(np.diff(iv) >= 0)
+
+
+def test_yield_force_bounds_the_load_of_yielding_spheres(plastic_run):
+    """Sum over yielding spheres of their load <= (1 + 5 %) * N_y a_s H at every checked step:
+    the rule lets a sphere's load exceed a_s H only by the overshoot of one step."""
+    _, checks = plastic_run
+    assert checks["yield_steps"] > 10
+    assert 1.0 < checks["max_ratio"] <= 1.05, checks["max_ratio"]
+
+
+def test_no_grain_passes_through_the_grid(plastic_run):
+    """Every grain centre stays above the lowest grid-sphere centre (checked every 500 steps
+    and at the end): the grid has no holes (ov > 1), so a grain below it went through."""
+    _, checks = plastic_run
+    assert checks["final_grain_gap"] > 0
+    assert checks["lowest_grain_gap"] > 0
+
+
+def test_histogram_totals_equal_the_number_of_contacts(plastic_run):
+    c, checks = plastic_run
+    snaps = c.final[1]["snapshots"]
+    assert len(snaps["path"]) == 4
+    k = np.arange(granular_stats.MAX_CONTACTS + 1)
+    for hist, angles, n in zip(snaps["contacts_hist"], snaps["angle_hist"], snaps["n_contacts"]):
+        assert n > 0
+        assert int(np.sum(k * hist)) == n
+        assert int(np.sum(angles)) == n
+    # the last snapshot is the end state: against an independent count over all interactions
+    assert checks["counted"] == (checks["direct_contacts"], checks["direct_contacts"])
+    assert snaps["n_contacts"][-1] == checks["direct_contacts"]
+
+
+def _script(out, ckpt, extra=()):
+    return ["yade", "-n", "-x", os.path.join(ROOT, "scripts", "compression.py"), "--preset", "small",
+            "--rs", "0.25", "--ov", "2", "--hardness", "0.2", "--path", f"{PATH * 1e3!r}", "--out", out,
+            "--inertial", f"{INERTIAL!r}", "--checkpoint-dir", ckpt, "--checkpoint-every", "1000", "--quiet", *extra]
+
+
+def test_killed_run_resumes_to_the_same_curves(tmp_path):
+    """Kill a run after its second checkpoint, start the same command again: the result
+    equals an uninterrupted run's."""
+    env = dict(os.environ)
+    whole = str(tmp_path / "whole.h5")
+    subprocess.run(_script(whole, str(tmp_path / "whole.ckpt")), check=True, env=env, capture_output=True)
+    out, ckpt = str(tmp_path / "killed.h5"), str(tmp_path / "killed.ckpt")
+    proc = subprocess.Popen(_script(out, ckpt), env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    pointer = os.path.join(ckpt, "latest.json")
+    deadline = time.time() + 600
+    while time.time() < deadline and proc.poll() is None:
+        if os.path.exists(pointer) and '"iteration": 2000' in open(pointer).read():
+            break
+        time.sleep(0.2)
+    assert proc.poll() is None, "the run ended before it could be killed"
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert not os.path.exists(out)
+    done = subprocess.run(_script(out, ckpt), check=True, env=env, capture_output=True, text=True)
+    assert "resumed from the checkpoint at step" in done.stdout
+    with h5py.File(whole, "r") as a, h5py.File(out, "r") as b:
+        assert b.attrs["resumed_from_iteration"] >= 2000
+        for name in ("path", "force", "indentation_volume", "yield_area", "iteration"):
+            np.testing.assert_array_equal(a[name][()], b[name][()], err_msg=name)
+        np.testing.assert_array_equal(a["snapshots/contacts_hist"][()], b["snapshots/contacts_hist"][()])
+    assert not os.path.exists(ckpt)           # a finished run removes its checkpoint
+
+
+def test_bad_inputs_are_refused_before_running():
+    with pytest.raises(ValueError, match="mode"):
+        compression.CompressionInputs(sample=SAMPLE, mode="soft")
+    with pytest.raises(ValueError, match="hardness"):
+        compression.CompressionInputs(sample=SAMPLE, hardness=-1)
+    with pytest.raises(ValueError, match="inertial"):
+        compression.CompressionInputs(sample=SAMPLE, inertial=0.5)
+    r = subprocess.run(["yade", "-n", "-x", os.path.join(ROOT, "scripts", "compression.py"), "--ov", "0.5"],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "ov must be >= 1" in r.stderr
