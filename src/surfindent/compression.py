@@ -281,16 +281,19 @@ class Compression:
         """Advance to the end of the loading path; returns self."""
         from yade import O
         self._start()
-        chunk = self.checkpoint_every if self.checkpoint_dir else 5000
+        chunk = min(2000, self.checkpoint_every)   # progress is checked between chunks
         t_start, t_last, it_last, path_last = time.time(), time.time(), O.iter, self.path()
         self.wall_start_iter = O.iter
+        self.state.setdefault("last_checkpoint", O.iter)
         while not self.state["done"]:
             if O.iter - self.wall_start_iter > self.inputs.max_steps:
                 raise RuntimeError(f"compression did not reach the loading path in {self.inputs.max_steps} steps")
             t_chunk = time.time()
             O.run(chunk, True)
             self.state["wall_s"] += time.time() - t_chunk
-            if self.checkpoint_dir and not self.state["done"]:
+            if self.checkpoint_dir and not self.state["done"] and \
+                    O.iter - self.state["last_checkpoint"] >= self.checkpoint_every:
+                self.state["last_checkpoint"] = O.iter
                 scene_file = checkpoint.write(self.checkpoint_dir, self.key(), self.rec, self.snaps, self.state)
                 O.load(scene_file)          # continue from what a resumed run would read (see checkpoint)
                 self._register_hooks()
