@@ -68,3 +68,12 @@ def test_inertial_number_speed():
     """v = I h sqrt(P/rho)/d, so that gamma_dot d sqrt(rho/P) = I with gamma_dot = v/h."""
     v = sample.plane_speed(1e-3, 3e-4, 1e6, 2650.0, 1e-4)
     assert (v / 3e-4) * 1e-4 * math.sqrt(2650.0 / 1e6) == pytest.approx(1e-3, rel=1e-12)
+
+
+def test_tiled_sample_is_the_same_layer_on_a_larger_box(tmp_path):
+    src = sample.load(sample.default_path("small"))
+    tiled = sample.load(sample.tile(src.path, 2, str(tmp_path / "tiled.h5")))
+    assert len(tiled.radii) == 4 * len(src.radii) and tiled.box == pytest.approx(2 * src.box)
+    assert tiled.preload == pytest.approx(4 * src.preload) and tiled.plane_z == src.plane_z
+    assert np.all(tiled.positions[:, :2] > 0) and np.all(tiled.positions[:, :2] < tiled.box)
+    assert np.allclose(np.sort(tiled.positions[:, 2]), np.sort(np.tile(src.positions[:, 2], 4)))
