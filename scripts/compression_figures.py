@@ -59,8 +59,8 @@ def summarize(runs_dir, preset, out_dir):
         idx = thin(len(r["path"]))
         run = {k: r[k][idx] for k in CURVES}
         run["snapshots"] = r["snapshots"]
-        run["inputs"] = {k: (v.item() if hasattr(v, "item") else v) for k, v in r["inputs"].items()}
-        run["scalars"] = {k: (v.item() if hasattr(v, "item") else v) for k, v in r["scalars"].items()}
+        run["inputs"] = {k: (v.tolist() if hasattr(v, "tolist") else v) for k, v in r["inputs"].items()}
+        run["scalars"] = {k: (v.tolist() if hasattr(v, "tolist") else v) for k, v in r["scalars"].items()}
         with h5py.File(full, "r") as f:
             run["scalars"]["versions"] = {k: str(v) for k, v in f["versions"].attrs.items()}
         runs[fname[:-3]] = run

@@ -9,7 +9,6 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from . import granular_stats  # noqa: E402
 
 
 def read_run(path):
@@ -135,12 +134,14 @@ def paper_figure(runs, png_path, plastic):
         a.axis("off")
     width = 0.8 / max(1, len(ov_values))
     for j, rs in enumerate(rs_values):
+        kmax = 1
         for r in grids:
             if float(r["inputs"]["rs"]) != rs:
                 continue
             ov = float(r["inputs"]["ov"])
             hist = r["snapshots"]["contacts_hist"][-1]
             k = np.arange(len(hist))
+            kmax = max(kmax, int(np.max(np.nonzero(hist)[0], initial=1)))
             shift = (ov_values.index(ov) - (len(ov_values) - 1) / 2) * width
             ax[1, j].bar(k[1:] + shift, hist[1:], width=width, color=colours[ov], label=f"ov {ov:g}")
             edges = r["snapshots"]["angle_edges_deg"]
@@ -150,7 +151,7 @@ def paper_figure(runs, png_path, plastic):
         ax[1, j].set_title(f"rs = {rs * 1e3:g} mm", fontsize=10)
         ax[1, j].set_xlabel("grain contacts per surface sphere")
         ax[1, j].set_ylabel("surface spheres")
-        ax[1, j].set_xlim(0.3, granular_stats.MAX_CONTACTS // 2)
+        ax[1, j].set_xlim(0.3, kmax + 0.7)
         ax[1, j].legend(fontsize=7)
         ax[2, j].set_xlabel("contact normal angle [deg] (90 = vertical)")
         ax[2, j].set_ylabel("share of contacts")
