@@ -9,7 +9,6 @@ ov = 2: a_s H = 11 N at 0.2 GPa).
 import os
 import signal
 import subprocess
-import sys
 import time
 
 import h5py

@@ -27,7 +27,7 @@ inputs, a run resumes from the last one.
 import math
 import os
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass
 
 import numpy as np
 
@@ -100,7 +100,6 @@ class Scene:
     inside: np.ndarray               # grid spheres whose centre lies under the sample (box footprint)
     grid_xy: np.ndarray
     surface: object = None
-    extra: dict = field(default_factory=dict)
 
 
 def build(inputs, smp):
