@@ -180,3 +180,13 @@ def test_bad_inputs_are_refused_before_running():
     r = subprocess.run(["yade", "-n", "-x", os.path.join(ROOT, "scripts", "compression.py"), "--ov", "0.5"],
                        capture_output=True, text=True)
     assert r.returncode == 2 and "ov must be >= 1" in r.stderr
+
+
+def test_smooth_floor_contacts_are_vertical():
+    """On the smooth plane every granular-surface normal is vertical: all in the 85-90 deg bin
+    (checks the angle convention, 90 deg = vertical)."""
+    c = compression.Compression(compression.CompressionInputs(sample=SAMPLE, mode="plane", loading_path=0.01e-3,
+                                                              inertial=INERTIAL))
+    c.run()
+    angles = np.array(c.snaps["angle_hist"][-1])
+    assert angles[-1] == c.snaps["n_contacts"][-1] > 0 and angles[:-1].sum() == 0
