@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-MAX_CONTACTS = 20                        # last bin of the contacts-per-sphere histogram: >= 20
+MAX_CONTACTS = 100                       # last bin of the contacts-per-sphere histogram: >= 100
 ANGLE_EDGES = np.linspace(0.0, 90.0, 19)  # 5 deg bins
 
 
