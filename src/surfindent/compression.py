@@ -240,9 +240,9 @@ class Compression:
 
     # -- records
     def floor_force(self):
+        """Downward force of the grains on the surface (grid spheres or floor wall) [N]."""
         from yade import O
-        ids = self.sc.grid_ids if self.sc.floor_id is None else [self.sc.floor_id]
-        return -sum(O.forces.f(i)[2] for i in ids)
+        return -sum(O.forces.f(i)[2] for i in self.surface_ids())
 
     def _record(self):
         from yade import O
@@ -258,6 +258,7 @@ class Compression:
             self.rec[k].append(v)
 
     def surface_ids(self):
+        """Body ids of the surface: the grid spheres, or the floor wall of the plane mode."""
         return self.sc.grid_ids if self.sc.floor_id is None else [self.sc.floor_id]
 
     def contacts(self):
