@@ -13,7 +13,8 @@ What it measures, all in this one process:
    else 3 x 3 copies of the small one (3 mm box, 15,579 spheres, same layer and pressure). The projection is a shortened run extrapolated: the full run needs
    as many steps as the small one (same pressures, heights, grain sizes, hence the same plate
    speeds and time steps), so projected_full_run_h = steps of the small run / steps_per_s / 3600
-   (conservative: the first part of the path, with the fewest contacts, is the fastest).
+   (optimistic: the first part of the path, with the fewest contacts, is the fastest;
+   the full run measured on 2 cores is in the README).
 The last line is `steps_per_s=... projected_full_run_h=... rate_change_force=... rate_change_iv=...`.
 """
 import argparse

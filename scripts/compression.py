@@ -88,7 +88,8 @@ def main(argv):
         print(f"sample {inputs.sample} does not exist: making it (preset {args.preset}, sand {args.sand}, "
               f"seed {args.seed})", flush=True)
         prep = sample.PrepInputs(preset=args.preset, sand=args.sand, seed=args.seed)
-        made = sample.prepare(prep, progress=None if args.quiet else lambda m: print(m, flush=True))
+        made = sample.prepare(prep, progress=None if args.quiet else lambda m: print(m, flush=True),
+                              checkpoint_dir=os.path.splitext(inputs.sample)[0] + ".ckpt")
         sample.save(inputs.sample, made, prep)
     start = time.time()
     run = compression.Compression(inputs, checkpoint_dir=args.checkpoint_dir, checkpoint_every=args.checkpoint_every,

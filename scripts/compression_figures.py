@@ -1,7 +1,7 @@
 """Figures and summaries of the granular compression runs (paper Figs. 9 and 10).
 
-    python3 scripts/compression_figures.py summarize [--runs-dir DIR] [--preset small|full] [--out-dir DIR]
-    python3 scripts/compression_figures.py fig9|fig10|all [--out-dir DIR] [--preset small|full]
+    python3 scripts/compression_figures.py summarize [--runs-dir DIR] [--preset small|full|full-tiled] [--out-dir DIR]
+    python3 scripts/compression_figures.py fig9|fig10|all [--out-dir DIR] [--preset small|full|full-tiled]
 
 summarize: reads the run files (DIR/<sand>_<preset>_*.h5), writes into --out-dir
 (default data/results/compression) compression_<preset>_summary.h5 (per run: curves thinned
@@ -107,7 +107,8 @@ def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("what", choices=("summarize", "fig9", "fig10", "all"))
     ap.add_argument("--runs-dir", default=os.path.join(REPO, "out", "compression"))
-    ap.add_argument("--preset", choices=("small", "full"), default="small")
+    ap.add_argument("--preset", default="small",
+                    help="runs whose file name holds _<preset>_: small (default), full, full-tiled, ...")
     ap.add_argument("--out-dir", default=os.path.join(REPO, "data", "results", "compression"))
     args = ap.parse_args(argv)
     if args.what == "summarize":

@@ -1,11 +1,18 @@
 """Make a settled sand sample for the granular compression (spec section 6).
 
     yade -n -x scripts/make_sample.py [--preset full|small] [--sand GB|AT] [--seed N] [--out FILE.h5]
+    yade -n -x scripts/make_sample.py --tile 3 [--sand GB|AT] [--seed N]
+
 
 Loose cloud of one GB grain's mass in fragments (data/sand_fragments_psd.csv), settled under
 gravity with friction 0.01, compacted by a plane to the preset's preload (full: 10 N on
 3 mm x 3 mm), settled again; saved to data/samples/<sand>_<preset>_seed<seed>.h5 unless
 --out is given. See surfindent.sample for the procedure and its parameters.
+Checkpoints every 20,000 steps (--checkpoint-every; 0 = none, which is how the committed
+small sample was made): killed and started again with the same options, it resumes.
+--tile N writes N x N side-by-side copies of the small sample instead (seconds, no physics:
+a full-size stand-in while the full preset's 260,000-step preparation is not made;
+default out data/samples/<sand>_small_tiled<N>x<N>_seed<seed>.h5).
 """
 import argparse
 import inspect
@@ -29,13 +36,32 @@ def main(argv):
     ap.add_argument("--sand", choices=sorted(sample.SANDS), default="GB", help="sand type (default GB)")
     ap.add_argument("--seed", type=int, default=1, help="seed of the loose cloud (default 1)")
     ap.add_argument("--out", default=None, help="HDF5 file (default data/samples/<sand>_<preset>_seed<seed>.h5)")
+    ap.add_argument("--tile", type=int, default=0,
+                    help="instead of preparing: N x N copies of the small sample, N >= 2 (box N times wider)")
+    ap.add_argument("--checkpoint-every", type=int, default=20000,
+                    help="steps between checkpoints in <out without .h5>.ckpt/ (0: none); a run started again "
+                         "with the same options resumes from the last one (default 20000)")
     ap.add_argument("--quiet", action="store_true", help="no progress lines")
     args = ap.parse_args(argv)
+    if args.checkpoint_every < 0:
+        ap.error("--checkpoint-every must be >= 0")
+    if args.tile:
+        if args.tile < 2:
+            ap.error("--tile needs N >= 2")
+        src = sample.default_path("small", args.sand, args.seed)
+        if not os.path.exists(src):
+            ap.error(f"--tile copies {src}: make it first with --preset small")
+        out = args.out or src.replace("_small_", f"_small_tiled{args.tile}x{args.tile}_")
+        sample.tile(src, args.tile, out)
+        print(f"sample: {out} ({args.tile} x {args.tile} copies of {src})")
+        return
     prep = sample.PrepInputs(preset=args.preset, sand=args.sand, seed=args.seed)
     out = args.out or sample.default_path(args.preset, args.sand, args.seed)
     start = time.time()
+    ckpt = os.path.splitext(out)[0] + ".ckpt" if args.checkpoint_every else None
     made = sample.prepare(prep, progress=None if args.quiet else lambda m: print(f"{time.time() - start:7.0f} s  {m}",
-                                                                             flush=True))
+                                                                             flush=True),
+                          checkpoint_dir=ckpt, checkpoint_every=args.checkpoint_every or 1)
     made["wall_time_s"] = time.time() - start
     sample.save(out, made, prep)
     print(f"{made['n_grains']} spheres, solid fraction {made['solid_fraction']:.3f} below the plane at "

@@ -1,10 +1,18 @@
-"""Sand-sample generation (pure numpy parts): size distribution, mass, loose cloud, seeding."""
+"""Sand-sample generation: size distribution, mass, loose cloud, seeding; the YADE
+preparation's checkpoints (tiny preset)."""
 import math
+import os
+import signal
+import subprocess
+import time
 
+import h5py
 import numpy as np
 import pytest
 
 from surfindent import sample
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def test_psd_file_is_a_valid_distribution():
@@ -77,3 +85,51 @@ def test_tiled_sample_is_the_same_layer_on_a_larger_box(tmp_path):
     assert tiled.preload == pytest.approx(4 * src.preload) and tiled.plane_z == src.plane_z
     assert np.all(tiled.positions[:, :2] > 0) and np.all(tiled.positions[:, :2] < tiled.box)
     assert np.allclose(np.sort(tiled.positions[:, 2]), np.sort(np.tile(src.positions[:, 2], 4)))
+
+
+PREP_SCRIPT = """
+import sys
+sys.path.insert(0, {src!r})
+from surfindent import yadeenv
+yadeenv.ensure_importable()
+from surfindent import sample
+prep = sample.PrepInputs(preset="tiny", compaction_inertial=0.1, settle_tolerance=1.0, hold_tolerance=0.5)
+made = sample.prepare(prep, checkpoint_dir={ckpt!r}, checkpoint_every=5000)
+sample.save({out!r}, made, prep)
+"""
+
+
+def _prep_command(tmp_path, name):
+    script = tmp_path / f"{name}.py"
+    script.write_text(PREP_SCRIPT.format(src=os.path.join(ROOT, "src"), ckpt=str(tmp_path / f"{name}.ckpt"),
+                                         out=str(tmp_path / f"{name}.h5")))
+    return ["yade", "-n", "-x", str(script)]
+
+
+def test_killed_preparation_resumes_to_the_same_sample(tmp_path):
+    """A preparation killed after its second checkpoint and started again gives the same
+    sample, bit for bit, as an uninterrupted one (tiny preset: a few grains across the box,
+    whose plane force fluctuates by tens of %, hence the wide steadiness band; fast compaction)."""
+    subprocess.run(_prep_command(tmp_path, "whole"), check=True, capture_output=True)
+    proc = subprocess.Popen(_prep_command(tmp_path, "killed"), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    pointer = tmp_path / "killed.ckpt" / "latest.json"
+    deadline = time.time() + 600
+    while time.time() < deadline and proc.poll() is None:
+        if pointer.exists() and '"iteration": 10000' in pointer.read_text():
+            break
+        time.sleep(0.1)
+    assert proc.poll() is None, "the preparation ended before it could be killed"
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert not (tmp_path / "killed.h5").exists()
+    subprocess.run(_prep_command(tmp_path, "killed"), check=True, capture_output=True)
+    a, b = sample.load(str(tmp_path / "whole.h5")), sample.load(str(tmp_path / "killed.h5"))
+    assert len(a.radii) > 200
+    np.testing.assert_array_equal(a.radii, b.radii)
+    np.testing.assert_array_equal(a.positions, b.positions)
+    assert a.plane_z == b.plane_z
+    with h5py.File(str(tmp_path / "whole.h5"), "r") as f:
+        assert f.attrs["settle_steps"] >= 5000 and f.attrs["resettle_steps"] >= 10000
+        assert abs(f.attrs["plane_force"] - sample.PRESETS["tiny"].preload) < 0.5 * sample.PRESETS["tiny"].preload
+    assert not (tmp_path / "killed.ckpt").exists()       # a finished preparation removes its checkpoint
