@@ -34,10 +34,11 @@ def parse(argv):
     ap.add_argument("--rs", type=float, default=0.15, help="grid sphere radius rs [mm] (default 0.15)")
     ap.add_argument("--ov", type=float, default=2.0, help="grid overlap factor ov >= 1 [-] (default 2)")
     ap.add_argument("--sand", choices=sorted(sample.SANDS), default="GB", help="sand type (default GB)")
-    ap.add_argument("--preset", choices=sorted(sample.PRESETS), default="full",
+    ap.add_argument("--preset", choices=("full", "small"), default="full",
                     help="sample size: full (3 mm box, ~16,000 spheres) or small (1 mm box, ~1,800)")
     ap.add_argument("--seed", type=int, default=1, help="seed of the sample (default 1)")
-    ap.add_argument("--sample", default=None, help="sample file (default: data/samples/<sand>_<preset>_seed<seed>.h5)")
+    ap.add_argument("--sample", default=None, help="sample file (default: data/samples/<sand>_<preset>_seed<seed>.h5, "
+                                                   "made first if missing)")
     ap.add_argument("--path", type=float, default=0.22, help="loading path [mm] (default 0.22)")
     ap.add_argument("--inertial", type=float, default=1e-3,
                     help="inertial number that sets the plane speed, in (0, 0.1] (default 1e-3)")
@@ -54,6 +55,8 @@ def parse(argv):
     path = args.sample or sample.default_path(args.preset, args.sand, args.seed)
     if args.checkpoint_every < 1:
         ap.error("--checkpoint-every must be >= 1")
+    if args.sample and not os.path.exists(args.sample):
+        ap.error(f"--sample {args.sample} does not exist (make_sample.py makes samples)")
     try:
         inputs = compression.CompressionInputs(sample=path, rs=args.rs * 1e-3, ov=args.ov, mode=args.mode,
                                                hardness=args.hardness * 1e9, loading_path=args.path * 1e-3,

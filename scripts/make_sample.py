@@ -31,7 +31,7 @@ from surfindent import sample  # noqa: E402
 
 def main(argv):
     ap = argparse.ArgumentParser(description="Make a settled sand sample for the granular compression.")
-    ap.add_argument("--preset", choices=sorted(sample.PRESETS), default="small",
+    ap.add_argument("--preset", choices=("full", "small"), default="small",
                     help="full: 3 mm box, one grain's mass, 10 N; small: 1 mm box, 1/9 of it (default small)")
     ap.add_argument("--sand", choices=sorted(sample.SANDS), default="GB", help="sand type (default GB)")
     ap.add_argument("--seed", type=int, default=1, help="seed of the loose cloud (default 1)")
