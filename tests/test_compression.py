@@ -180,6 +180,10 @@ def test_bad_inputs_are_refused_before_running():
     r = subprocess.run(["yade", "-n", "-x", os.path.join(ROOT, "scripts", "compression.py"), "--ov", "0.5"],
                        capture_output=True, text=True)
     assert r.returncode == 2 and "ov must be >= 1" in r.stderr
+    r = subprocess.run(["yade", "-n", "-x", os.path.join(ROOT, "scripts", "compression.py"), "--sample",
+                        os.path.join(ROOT, "no-such-sample.h5")], capture_output=True, text=True)
+    assert r.returncode == 2 and "does not exist" in r.stderr
+    assert not os.path.exists(os.path.join(ROOT, "no-such-sample.h5"))
 
 
 def test_smooth_floor_contacts_are_vertical():
