@@ -3,7 +3,6 @@
     yade -n -x scripts/make_sample.py [--preset full|small] [--sand GB|AT] [--seed N] [--out FILE.h5]
     yade -n -x scripts/make_sample.py --tile 3 [--sand GB|AT] [--seed N]
 
-
 Loose cloud of one GB grain's mass in fragments (data/sand_fragments_psd.csv), settled under
 gravity with friction 0.01, compacted by a plane to the preset's preload (full: 10 N on
 3 mm x 3 mm), settled again; saved to data/samples/<sand>_<preset>_seed<seed>.h5 unless
@@ -51,7 +50,8 @@ def main(argv):
         src = sample.default_path("small", args.sand, args.seed)
         if not os.path.exists(src):
             ap.error(f"--tile copies {src}: make it first with --preset small")
-        out = args.out or src.replace("_small_", f"_small_tiled{args.tile}x{args.tile}_")
+        out = args.out or os.path.join(os.path.dirname(src),
+                                       f"{args.sand}_small_tiled{args.tile}x{args.tile}_seed{args.seed}.h5")
         sample.tile(src, args.tile, out)
         print(f"sample: {out} ({args.tile} x {args.tile} copies of {src})")
         return
@@ -61,7 +61,7 @@ def main(argv):
     ckpt = os.path.splitext(out)[0] + ".ckpt" if args.checkpoint_every else None
     made = sample.prepare(prep, progress=None if args.quiet else lambda m: print(f"{time.time() - start:7.0f} s  {m}",
                                                                              flush=True),
-                          checkpoint_dir=ckpt, checkpoint_every=args.checkpoint_every or 1)
+                          checkpoint_dir=ckpt, checkpoint_every=args.checkpoint_every)
     made["wall_time_s"] = time.time() - start
     sample.save(out, made, prep)
     print(f"{made['n_grains']} spheres, solid fraction {made['solid_fraction']:.3f} below the plane at "

@@ -2,6 +2,7 @@
 preparation's checkpoints (tiny preset)."""
 import math
 import os
+import re
 import signal
 import subprocess
 import time
@@ -94,7 +95,7 @@ from surfindent import yadeenv
 yadeenv.ensure_importable()
 from surfindent import sample
 prep = sample.PrepInputs(preset="tiny", compaction_inertial=0.1, settle_tolerance=1.0, hold_tolerance=0.5)
-made = sample.prepare(prep, checkpoint_dir={ckpt!r}, checkpoint_every=5000)
+made = sample.prepare(prep, progress=print, checkpoint_dir={ckpt!r}, checkpoint_every=5000)
 sample.save({out!r}, made, prep)
 """
 
@@ -123,7 +124,9 @@ def test_killed_preparation_resumes_to_the_same_sample(tmp_path):
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
     assert not (tmp_path / "killed.h5").exists()
-    subprocess.run(_prep_command(tmp_path, "killed"), check=True, capture_output=True)
+    done = subprocess.run(_prep_command(tmp_path, "killed"), check=True, capture_output=True, text=True)
+    resumed = re.search(r"resumed from \S+ \(step (\d+)", done.stdout)
+    assert resumed and int(resumed.group(1)) >= 10000        # went on from a checkpoint, not afresh
     a, b = sample.load(str(tmp_path / "whole.h5")), sample.load(str(tmp_path / "killed.h5"))
     assert len(a.radii) > 200
     np.testing.assert_array_equal(a.radii, b.radii)

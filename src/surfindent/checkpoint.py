@@ -61,6 +61,14 @@ def write(folder, key, records, snapshots, state):
     return os.path.join(folder, scene)
 
 
+def write_and_reload(folder, key, records, snapshots, state):
+    """:func:`write`, then read the scene straight back with ``O.load``, so that the run
+    goes on from exactly what a resumed run would read (see the module's note). Python
+    objects that referred to the old scene's engines or bodies must be fetched again."""
+    from yade import O
+    O.load(write(folder, key, records, snapshots, state))
+
+
 @dataclass
 class Checkpoint:
     iteration: int

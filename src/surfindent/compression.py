@@ -294,8 +294,7 @@ class Compression:
             if self.checkpoint_dir and not self.state["done"] and \
                     O.iter - self.state["last_checkpoint"] >= self.checkpoint_every:
                 self.state["last_checkpoint"] = O.iter
-                scene_file = checkpoint.write(self.checkpoint_dir, self.key(), self.rec, self.snaps, self.state)
-                O.load(scene_file)          # continue from what a resumed run would read (see checkpoint)
+                checkpoint.write_and_reload(self.checkpoint_dir, self.key(), self.rec, self.snaps, self.state)
                 self._register_hooks()
             now = time.time()
             if self.progress and (now - t_last >= self.progress_every_s or self.state["done"]):
