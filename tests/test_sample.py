@@ -79,6 +79,27 @@ def test_inertial_number_speed():
     assert (v / 3e-4) * 1e-4 * math.sqrt(2650.0 / 1e6) == pytest.approx(1e-3, rel=1e-12)
 
 
+def _hold_run(forces, unbalanced=1e-4, prep=sample.PrepInputs()):
+    """Feed plane forces [N] (preload 10 N) to hold_check; (check number, reason) of the end."""
+    state = dict(steady=0, near=0)
+    for k, force in enumerate(forces, 1):
+        ended = sample.hold_check(state, force, unbalanced, 10.0, prep)
+        if ended:
+            return k, ended
+    return None
+
+
+def test_hold_ends_at_the_preload_or_on_a_creep_plateau_within_5_percent():
+    # within 1 %: 10 consecutive checks, counted afresh after a check outside the band
+    assert _hold_run([9.95] * 9 + [9.8] + [10.05] * 10) == (20, "preload")
+    # a servo that follows a creeping packing at 3.5 % below the preload: 50 checks
+    assert _hold_run([9.65] * 60) == (50, "creep")
+    assert _hold_run([9.65] * 49 + [9.4] + [9.65] * 49) is None
+    # 6 % off never ends; nor does anything while the packing is not at rest
+    assert _hold_run([9.4] * 200) is None
+    assert _hold_run([10.0] * 200, unbalanced=0.2) is None
+
+
 def test_tiled_sample_is_the_same_layer_on_a_larger_box(tmp_path):
     src = sample.load(sample.default_path("small"))
     tiled = sample.load(sample.tile(src.path, 2, str(tmp_path / "tiled.h5")))
