@@ -62,10 +62,14 @@ def main(argv):
     made = sample.prepare(prep, progress=None if args.quiet else lambda m: print(f"{time.time() - start:7.0f} s  {m}",
                                                                              flush=True),
                           checkpoint_dir=ckpt, checkpoint_every=args.checkpoint_every)
-    made["wall_time_s"] = time.time() - start
+    # the phases' wall times add up over every process that worked on the preparation
+    # (a resumed one included); process_wall_s is this process alone
+    made["wall_time_s"] = sum(v for k, v in made.items() if k.endswith("_wall_s"))
+    made["process_wall_s"] = time.time() - start
     sample.save(out, made, prep)
     print(f"{made['n_grains']} spheres, solid fraction {made['solid_fraction']:.3f} below the plane at "
-          f"{made['plane_z'] * 1e3:.4f} mm (plane force {made['plane_force']:.3g} N), {made['wall_time_s']:.0f} s")
+          f"{made['plane_z'] * 1e3:.4f} mm (plane force {made['plane_force']:.3g} N), {made['wall_time_s']:.0f} s "
+          f"of preparation ({made['process_wall_s']:.0f} s in this process)")
     print(f"sample: {out}")
 
 
