@@ -54,7 +54,7 @@ def main(argv):
     args = ap.parse_args(argv)
     from yade import O
     steps, f1, iv1 = small_run()
-    _, f2, iv2 = small_run(inertial=0.5e-3)
+    _, f2, iv2 = small_run(inertial=compression.CompressionInputs.inertial / 2)   # half the default plate speed
     rate_f, rate_iv = abs(f2 / f1 - 1), abs(iv2 / iv1 - 1) if iv1 > 0 else float("nan")
     if not args.skip_trim:
         _, f3, iv3 = small_run(full_grid=True)

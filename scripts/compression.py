@@ -40,8 +40,8 @@ def parse(argv):
     ap.add_argument("--sample", default=None, help="sample file (default: data/samples/<sand>_<preset>_seed<seed>.h5, "
                                                    "made first if missing)")
     ap.add_argument("--path", type=float, default=0.22, help="loading path [mm] (default 0.22)")
-    ap.add_argument("--inertial", type=float, default=1e-3,
-                    help="inertial number that sets the plane speed, in (0, 0.1] (default 1e-3)")
+    ap.add_argument("--inertial", type=float, default=2e-3,
+                    help="inertial number that sets the plane speed, in (0, 0.1] (default 2e-3)")
     ap.add_argument("--dt-safety", type=float, default=0.5,
                     help="safety factor of the stiffness-based time step, in (0, 1] (default 0.5)")
     ap.add_argument("--full-grid", action="store_true", help="build the whole 1 cm x 1 cm plate (no trimming)")

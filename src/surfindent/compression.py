@@ -10,8 +10,9 @@ Real friction (sand mu, steel 0.4: sand-steel contacts get 0.4, the smaller), re
 no numerical damping (Hertz-Mindlin viscous damping with the sand's e_n only).
 
 Loading speed (quasi-static criterion): the plane moves at the speed that keeps the
-inertial number I = gamma_dot d sqrt(rho/P) at ``inertial`` (default 1e-3, the upper
-end of the quasi-static regime), with gamma_dot = v/h (h: plane height above the floor),
+inertial number I = gamma_dot d sqrt(rho/P) at ``inertial`` (default 2e-3: halving it to
+1e-3 changes the final force and I_V by < 0.5 %, measured on the small and on the full
+sample; see the README), with gamma_dot = v/h (h: plane height above the floor),
 d the mass-weighted mean diameter d[4,3] and P = max(plane force, preload)/box area; it is
 updated every ``control_every`` steps and may grow by at most 10 % per update.
 Time step: GlobalStiffnessTimeStepper (stiffness of the actual contacts, safety
@@ -58,7 +59,7 @@ class CompressionInputs:
     mode: str = "plastic"
     hardness: float = 5e9
     loading_path: float = 0.22e-3
-    inertial: float = 1e-3
+    inertial: float = 2e-3
     dt_safety: float = 0.5
     grid_size: float = 1e-2
     full_grid: bool = False
