@@ -10,8 +10,8 @@ gravity with friction 0.01, compacted by a plane to the preset's preload (full: 
 Checkpoints every 20,000 steps (--checkpoint-every; 0 = none, which is how the committed
 small sample was made): killed and started again with the same options, it resumes.
 --tile N writes N x N side-by-side copies of the small sample instead (seconds, no physics:
-a full-size stand-in while the full preset's preparation, over 300,000 steps and 3 h, is not made;
-default out data/samples/<sand>_small_tiled<N>x<N>_seed<seed>.h5).
+a full-size stand-in, as used before the full preset's sample existed; that preparation took
+320,000 steps, about 3 h on 2 cores; default out data/samples/<sand>_small_tiled<N>x<N>_seed<seed>.h5).
 """
 import argparse
 import inspect
