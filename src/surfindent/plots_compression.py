@@ -96,20 +96,41 @@ def compression_run(h5_path, png_path):
     plt.close(fig)
 
 
+def _paper_axes(n_rs, plastic):
+    """Axes of Fig. 9/10: (curve axes, [(contacts axis, angle axis) per rs], figure).
+
+    Several rs: a row of curves, then a row of contacts histograms and a row of angle
+    histograms, one column per rs. One rs (a full-scale run): the curves and the two
+    histograms fill rows of three panels."""
+    n_curves = 3 if plastic else 1
+    if n_rs == 1:
+        nrow = -(-(n_curves + 2) // 3)
+        fig, ax = plt.subplots(nrow, 3, figsize=(12.6, 3.8 * nrow), squeeze=False)
+        flat = list(ax.flat)
+        for a in flat[n_curves + 2:]:
+            a.axis("off")
+        return flat[:n_curves], [(flat[n_curves], flat[n_curves + 1])], fig
+    ncol = max(3, n_rs)
+    fig, ax = plt.subplots(3, ncol, figsize=(4.2 * ncol, 11))
+    for a in ax[0, n_curves:]:
+        a.axis("off")
+    for j in range(n_rs, ncol):
+        ax[1, j].axis("off")
+        ax[2, j].axis("off")
+    return list(ax[0, :n_curves]), [(ax[1, j], ax[2, j]) for j in range(n_rs)], fig
+
+
 def paper_figure(runs, png_path, plastic):
     """Fig. 9 (elastic: the grids and the plane) or Fig. 10 (plastic) from read_run dicts.
 
-    Top row: force-path curves (and, plastic, I_V and A_y against path); middle row: the
-    final contacts-per-sphere histogram per rs (one colour per ov); bottom row: the final
-    normal-angle distribution per rs."""
+    Curves: force against path (and, plastic, I_V and A_y against path); per rs: the final
+    contacts-per-sphere histogram and the final normal-angle distribution (one colour per ov)."""
     grids = [r for r in runs if r["inputs"]["mode"] != "plane"]
     rs_values = sorted({float(r["inputs"]["rs"]) for r in grids})
     ov_values = sorted({float(r["inputs"]["ov"]) for r in grids})
-    ncol = max(3, len(rs_values))
-    fig, ax = plt.subplots(3, ncol, figsize=(4.2 * ncol, 11))
+    top, hist_axes, fig = _paper_axes(max(1, len(rs_values)), plastic)
     colours = dict(zip(ov_values, ("tab:blue", "tab:orange", "tab:green", "tab:red")))
     styles = dict(zip(rs_values, ("-", "--", "-.", ":")))
-    top = ax[0]
     for r in runs:
         if r["inputs"]["mode"] == "plane":
             top[0].plot(r["path"] * 1e3, r["force"], color="k", lw=2, label="smooth plane")
@@ -119,21 +140,15 @@ def paper_figure(runs, png_path, plastic):
         if plastic:
             top[1].plot(r["path"] * 1e3, r["indentation_volume"] * 1e9, color=c, ls=s, lw=1)
             top[2].plot(r["path"] * 1e3, r["yield_area"] * 1e6, color=c, ls=s, lw=1)
-    top[0].set_xlabel("loading path [mm]")
     top[0].set_ylabel("force [N]")
     top[0].legend(fontsize=6, ncol=2)
     if plastic:
         top[1].set_ylabel("indentation volume $I_V$ [mm³]")
         top[2].set_ylabel("yielding area $A_y$ [mm²]")
-        for a in top[1:3]:
-            a.set_xlabel("loading path [mm]")
-    else:
-        top[1].axis("off")
-        top[2].axis("off")
-    for a in top[3:]:
-        a.axis("off")
+    for a in top:
+        a.set_xlabel("loading path [mm]")
     width = 0.8 / max(1, len(ov_values))
-    for j, rs in enumerate(rs_values):
+    for rs, (ax_contacts, ax_angle) in zip(rs_values, hist_axes):
         kmax = 1
         for r in grids:
             if float(r["inputs"]["rs"]) != rs:
@@ -143,22 +158,19 @@ def paper_figure(runs, png_path, plastic):
             k = np.arange(len(hist))
             kmax = max(kmax, int(np.max(np.nonzero(hist)[0], initial=1)))
             shift = (ov_values.index(ov) - (len(ov_values) - 1) / 2) * width
-            ax[1, j].bar(k[1:] + shift, hist[1:], width=width, color=colours[ov], label=f"ov {ov:g}")
+            ax_contacts.bar(k[1:] + shift, hist[1:], width=width, color=colours[ov], label=f"ov {ov:g}")
             edges = r["snapshots"]["angle_edges_deg"]
             h = r["snapshots"]["angle_hist"][-1]
-            ax[2, j].step(0.5 * (edges[1:] + edges[:-1]), h / max(1, h.sum()), where="mid", color=colours[ov],
+            ax_angle.step(0.5 * (edges[1:] + edges[:-1]), h / max(1, h.sum()), where="mid", color=colours[ov],
                           label=f"ov {ov:g}")
-        ax[1, j].set_title(f"rs = {rs * 1e3:g} mm", fontsize=10)
-        ax[1, j].set_xlabel("grain contacts per surface sphere")
-        ax[1, j].set_ylabel("surface spheres")
-        ax[1, j].set_xlim(0.3, kmax + 0.7)
-        ax[1, j].legend(fontsize=7)
-        ax[2, j].set_xlabel("contact normal angle [deg] (90 = vertical)")
-        ax[2, j].set_ylabel("share of contacts")
-        ax[2, j].legend(fontsize=7)
-    for j in range(len(rs_values), ncol):
-        ax[1, j].axis("off")
-        ax[2, j].axis("off")
+        for a in (ax_contacts, ax_angle):
+            a.set_title(f"rs = {rs * 1e3:g} mm", fontsize=10)
+            a.legend(fontsize=7)
+        ax_contacts.set_xlabel("grain contacts per surface sphere")
+        ax_contacts.set_ylabel("surface spheres")
+        ax_contacts.set_xlim(0.3, kmax + 0.7)
+        ax_angle.set_xlabel("contact normal angle [deg] (90 = vertical)")
+        ax_angle.set_ylabel("share of contacts")
     fig.suptitle(("Fig. 10: plastic compression, H = 5 GPa" if plastic else "Fig. 9: elastic compression")
                  + " (histograms at the end of the loading path)")
     fig.tight_layout()
