@@ -6,7 +6,8 @@
 summarize: reads the run files (DIR/<sand>_<preset>_*.h5), writes into --out-dir
 (default data/results/compression) compression_<preset>_summary.h5 (per run: curves thinned
 to <= 600 points, final and intermediate histograms, inputs, versions) and
-compression_<preset>_runs.csv (final force and I_V, histogram peaks, wall time).
+compression_<preset>_runs.csv (final force and I_V, peak and mean of the contacts-per-sphere
+histogram, wall time).
 Runs already in an existing summary are kept, so a summary grows as runs arrive.
 fig9 / fig10: the paper's figures from the summary (elastic + plane; plastic).
 """
@@ -92,6 +93,8 @@ def summarize(runs_dir, preset, out_dir):
                          final_force_N=f"{run['force'][-1]:.6g}",
                          final_IV_mm3=f"{run['indentation_volume'][-1] * 1e9:.6g}",
                          contacts_peak=granular_stats.histogram_peak(snaps["contacts_hist"][-1])
+                         if inp["mode"] != "plane" else "",
+                         contacts_mean=f"{granular_stats.histogram_mean(snaps['contacts_hist'][-1]):.2f}"
                          if inp["mode"] != "plane" else "",
                          n_contacts=int(snaps["n_contacts"][-1]), steps=sc["steps"],
                          wall_time_s=f"{sc['wall_time_s']:.0f}"))

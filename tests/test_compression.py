@@ -1,7 +1,7 @@
 """Granular compression on the committed small GB sample (1 mm box, ~1,800 spheres).
 
 The loading path is shortened to PATH and the plate driven at the inertial number 1e-2
-(ten times the production value) so that the tests take minutes: they check relations that
+(five times the production value) so that the tests take minutes: they check relations that
 hold at any quasi-static speed; rate independence is measured by scripts/bench_compression.py.
 Hardness and grid are chosen so that spheres yield well within the path (rs = 0.25 mm,
 ov = 2: a_s H = 11 N at 0.2 GPa).
@@ -141,12 +141,20 @@ def _script(out, ckpt, extra=()):
             "--inertial", f"{INERTIAL!r}", "--checkpoint-dir", ckpt, "--checkpoint-every", "1000", "--quiet", *extra]
 
 
-def test_killed_run_resumes_to_the_same_curves(tmp_path):
+@pytest.fixture(scope="module")
+def whole_run_file(tmp_path_factory):
+    """HDF5 file of an uninterrupted scripts/compression.py run (named as the sweep names it)."""
+    d = tmp_path_factory.mktemp("whole")
+    whole = str(d / "GB_test_rs0.25_ov2_H0.2.h5")
+    subprocess.run(_script(whole, str(d / "whole.ckpt")), check=True, capture_output=True)
+    return whole
+
+
+def test_killed_run_resumes_to_the_same_curves(tmp_path, whole_run_file):
     """Kill a run after its second checkpoint, start the same command again: the result
     equals an uninterrupted run's."""
     env = dict(os.environ)
-    whole = str(tmp_path / "whole.h5")
-    subprocess.run(_script(whole, str(tmp_path / "whole.ckpt")), check=True, env=env, capture_output=True)
+    whole = whole_run_file
     out, ckpt = str(tmp_path / "killed.h5"), str(tmp_path / "killed.ckpt")
     proc = subprocess.Popen(_script(out, ckpt), env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True)
@@ -168,6 +176,35 @@ def test_killed_run_resumes_to_the_same_curves(tmp_path):
             np.testing.assert_array_equal(a[name][()], b[name][()], err_msg=name)
         np.testing.assert_array_equal(a["snapshots/contacts_hist"][()], b["snapshots/contacts_hist"][()])
     assert not os.path.exists(ckpt)           # a finished run removes its checkpoint
+
+
+def test_figures_regenerate_from_the_run_files(tmp_path, whole_run_file):
+    """compression_figures.py summarize + all: the summary's CSV row carries the run file's
+    final force and I_V, Fig. 10 is drawn, Fig. 9 says there is no elastic run."""
+    import csv
+    import shutil
+    runs, out = tmp_path / "runs", tmp_path / "results"
+    runs.mkdir()
+    shutil.copy(whole_run_file, runs)
+    script = os.path.join(ROOT, "scripts", "compression_figures.py")
+    for what in ("summarize", "all"):
+        done = subprocess.run(["/usr/bin/python3", script, what, "--preset", "test", "--runs-dir", str(runs),
+                               "--out-dir", str(out)], check=True, capture_output=True, text=True)
+    assert "fig9: no elastic runs yet" in done.stdout
+    assert (out / "fig10_test.png").stat().st_size > 10_000
+    with open(out / "compression_test_runs.csv") as f:
+        rows = list(csv.DictReader(f))
+    with h5py.File(whole_run_file, "r") as f:
+        force, iv = f["force"][-1], f["indentation_volume"][-1]
+    assert [r["run"] for r in rows] == ["GB_test_rs0.25_ov2_H0.2"]
+    assert float(rows[0]["final_force_N"]) == pytest.approx(force, rel=1e-5)
+    assert float(rows[0]["final_IV_mm3"]) == pytest.approx(iv * 1e9, rel=1e-5)
+    assert rows[0]["mode"] == "plastic" and int(rows[0]["steps"]) > 0
+    with h5py.File(whole_run_file, "r") as f:
+        hist = f["snapshots/contacts_hist"][-1]
+    k = np.arange(len(hist))
+    assert int(rows[0]["contacts_peak"]) == 1 + int(np.argmax(hist[1:]))
+    assert float(rows[0]["contacts_mean"]) == pytest.approx(np.sum(k * hist) / np.sum(hist[1:]), abs=0.005)
 
 
 def test_bad_inputs_are_refused_before_running():

@@ -50,3 +50,13 @@ def histogram_peak(hist, skip_zero=True):
     hist = np.asarray(hist)
     start = 1 if skip_zero else 0
     return int(start + np.argmax(hist[start:]))
+
+
+def histogram_mean(hist):
+    """Mean contacts per surface sphere over the spheres with at least one (0 if none).
+
+    Steadier than the peak when few spheres are touched: on a small box the spheres along
+    the walls (2-5 contacts) can outnumber any single bin of the interior ones."""
+    hist = np.asarray(hist)
+    touched = hist[1:].sum()
+    return float(np.dot(np.arange(1, len(hist)), hist[1:]) / touched) if touched else 0.0
