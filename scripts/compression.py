@@ -40,10 +40,11 @@ def parse(argv):
     ap.add_argument("--sample", default=None, help="sample file (default: data/samples/<sand>_<preset>_seed<seed>.h5, "
                                                    "made first if missing)")
     ap.add_argument("--path", type=float, default=0.22, help="loading path [mm] (default 0.22)")
-    ap.add_argument("--inertial", type=float, default=2e-3,
-                    help="inertial number that sets the plane speed, in (0, 0.1] (default 2e-3)")
-    ap.add_argument("--dt-safety", type=float, default=0.5,
-                    help="safety factor of the stiffness-based time step, in (0, 1] (default 0.5)")
+    defaults = compression.CompressionInputs
+    ap.add_argument("--inertial", type=float, default=defaults.inertial,
+                    help=f"inertial number that sets the plane speed, in (0, 0.1] (default {defaults.inertial:g})")
+    ap.add_argument("--dt-safety", type=float, default=defaults.dt_safety,
+                    help=f"safety factor of the stiffness-based time step, in (0, 1] (default {defaults.dt_safety:g})")
     ap.add_argument("--full-grid", action="store_true", help="build the whole 1 cm x 1 cm plate (no trimming)")
     ap.add_argument("--out", default=None, help="HDF5 output (default out/compression/<run>.h5)")
     ap.add_argument("--plot", default=None, help="PNG figure of the run (default: none)")

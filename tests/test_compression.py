@@ -195,13 +195,11 @@ def test_figures_regenerate_from_the_run_files(tmp_path, whole_run_file):
     with open(out / "compression_test_runs.csv") as f:
         rows = list(csv.DictReader(f))
     with h5py.File(whole_run_file, "r") as f:
-        force, iv = f["force"][-1], f["indentation_volume"][-1]
+        force, iv, hist = f["force"][-1], f["indentation_volume"][-1], f["snapshots/contacts_hist"][-1]
     assert [r["run"] for r in rows] == ["GB_test_rs0.25_ov2_H0.2"]
     assert float(rows[0]["final_force_N"]) == pytest.approx(force, rel=1e-5)
     assert float(rows[0]["final_IV_mm3"]) == pytest.approx(iv * 1e9, rel=1e-5)
     assert rows[0]["mode"] == "plastic" and int(rows[0]["steps"]) > 0
-    with h5py.File(whole_run_file, "r") as f:
-        hist = f["snapshots/contacts_hist"][-1]
     k = np.arange(len(hist))
     assert int(rows[0]["contacts_peak"]) == 1 + int(np.argmax(hist[1:]))
     assert float(rows[0]["contacts_mean"]) == pytest.approx(np.sum(k * hist) / np.sum(hist[1:]), abs=0.005)

@@ -55,8 +55,8 @@ def histogram_peak(hist, skip_zero=True):
 def histogram_mean(hist):
     """Mean contacts per surface sphere over the spheres with at least one (0 if none).
 
-    Steadier than the peak when few spheres are touched: on a small box the spheres along
-    the walls (2-5 contacts) can outnumber any single bin of the interior ones."""
+    Steadier than the peak when few spheres are touched: with one to a few spheres per
+    bin, the tallest bin can lie far from the bulk of the histogram."""
     hist = np.asarray(hist)
     touched = hist[1:].sum()
     return float(np.dot(np.arange(1, len(hist)), hist[1:]) / touched) if touched else 0.0
