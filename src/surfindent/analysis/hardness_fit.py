@@ -16,6 +16,8 @@ from scipy import interpolate, optimize, stats
 
 from ..models import theory
 
+UNIT_SLIP = 30.0  # measured/simulated beyond this (or below its inverse) is a unit mistake, not a hardness
+
 
 @dataclass
 class HardnessFit:
@@ -148,6 +150,11 @@ def fit_hardness(loads, measured, simulated, min_load: float = 2000.0, h_range=N
     h = float(res.x)
     if h <= lo * (1 + 1e-5) or h >= hi * (1 - 1e-5):
         edge = "lower" if h <= lo * (1 + 1e-5) else "upper"
+        ratio = float(np.median(values / model(h)))
+        if not 1 / UNIT_SLIP <= ratio <= UNIT_SLIP:
+            unit = "µm" if ratio > 1 else "m"
+            raise ValueError(f"the measured values are {ratio:.3g} times the simulated ones at the nearest H: "
+                             f"are they in {unit} where mm are asked (columns depth_mm, diameter_mm)?")
         raise ValueError(f"best fit at the {edge} end of the simulated range {lo:.4g}..{hi:.4g} Pa: the measured "
                          "values lie outside the simulated range; simulate a wider H range")
     dh = 1e-5 * h

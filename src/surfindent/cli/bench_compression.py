@@ -69,8 +69,7 @@ def main(argv: list) -> int:
                     help="full-size sample file (default: the full preset's, else 3 x 3 tiles of the small one)")
     ap.add_argument("--skip-trim", action="store_true", help="do not run the untrimmed-grid comparison")
     args = ap.parse_args(argv)
-    from ..dem.locate import ensure_importable
-    ensure_importable()
+    options.start_yade(args)
     from yade import O
     steps, f1, iv1 = small_run()
     _, f2, iv2 = small_run(inertial=compression.CompressionInputs.inertial / 2)   # half the default plate speed

@@ -34,8 +34,7 @@ def main(argv: list) -> int:
     ap.add_argument("--final-gap", type=float, default=0.35, help="gap at the end of a run per d0 (default 0.35)")
     ap.add_argument("--preset", choices=("full", "small"), default="full", help="crushing preset (default full)")
     args = ap.parse_args(argv)
-    from ..dem.locate import ensure_importable
-    ensure_importable()
+    options.start_yade(args)
     from yade import O
     inputs = crushing.CrushingInputs(preset=args.preset)
     c = crushing.Crushing(inputs)

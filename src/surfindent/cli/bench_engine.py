@@ -97,8 +97,7 @@ def main(argv: list) -> int:
         Exit status.
     """
     args = parse(argv)
-    from ..dem.locate import ensure_importable
-    ensure_importable()
+    options.start_yade(args)
     from yade import O
     variants = {"rigid": dict(rigid=True), "engine": {}}
     if args.bounds:

@@ -19,12 +19,13 @@ from ..io.readers import read_calibration
 from ..io.tables import write_csv
 from ..models.grid import CHOSEN_GRID
 from ..models.units import quantity
-from ..paths import RESULTS
+from ..paths import OUT, RESULTS
 from ..scenarios import calibration
 from . import options
 
 CALIBRATION_RESULTS = os.path.join(RESULTS, "calibration")
-DEFAULT_H5 = os.path.join(CALIBRATION_RESULTS, "calibration.h5")
+COMMITTED_H5 = os.path.join(CALIBRATION_RESULTS, "calibration.h5")   # read by fit and plot by default
+NEW = os.path.join(OUT, "calibration")                                 # where the commands write by default
 
 
 def parse(argv: list) -> argparse.Namespace:
@@ -47,25 +48,34 @@ def parse(argv: list) -> argparse.Namespace:
     options.add_grid(r, rs=quantity("rs").from_si(CHOSEN_GRID[0]), ov=CHOSEN_GRID[1])
     options.add_quantity(r, "speed-factor", 1.0)
     options.add_rule(r)
-    r.add_argument("--out", default=DEFAULT_H5, help="HDF5 output; a CSV is written beside it "
-                                                     "(default data/results/calibration/calibration.h5)")
+    options.add_threads(r)
+    options.add_output(r, os.path.join(NEW, "calibration.h5"), "HDF5 output; a CSV is written beside it")
     f = sub.add_parser("fit", help="fit H to measured depths and diameters", allow_abbrev=False)
     f.add_argument("--measurements", required=True, help="CSV: load_N, depth_mm, diameter_mm, repetition")
-    f.add_argument("--simulated", default=DEFAULT_H5, help="HDF5 of 'run' (default the committed one)")
+    f.add_argument("--simulated", default=COMMITTED_H5,
+                   help="HDF5 of 'run' (default the committed one, data/results/calibration/calibration.h5)")
     options.add_quantity(f, "min-load", 2000.0)
     y = sub.add_parser("synthetic", help="make a SYNTHETIC measurement CSV (not measured data) for a known H",
                        allow_abbrev=False)
     options.add_quantity(y, "hardness-true", 2.3)
     y.add_argument("--repetitions", type=int, default=2, help="indents per load (default 2)")
     y.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
-    y.add_argument("--out", default=os.path.join(CALIBRATION_RESULTS, "synthetic_measurements.csv"),
-                   help="CSV output (default data/results/calibration/synthetic_measurements.csv)")
+    options.add_output(y, os.path.join(NEW, "synthetic_measurements.csv"), "CSV output")
     p = sub.add_parser("plot", help="draw Fig. 13", allow_abbrev=False)
     p.add_argument("--measurements", help="CSV of measurements to add (optional)")
-    p.add_argument("--simulated", default=DEFAULT_H5, help="HDF5 of 'run' (default the committed one)")
-    p.add_argument("--out", default=os.path.join(CALIBRATION_RESULTS, "fig13.png"),
-                   help="PNG output (default data/results/calibration/fig13.png)")
+    p.add_argument("--simulated", default=COMMITTED_H5,
+                   help="HDF5 of 'run' (default the committed one, data/results/calibration/calibration.h5)")
+    p.add_argument("--out", default=os.path.join(NEW, "fig13.png"),
+                   help="PNG output (default out/calibration/fig13.png)")
     args = ap.parse_args(argv)
+    if args.command in ("run", "synthetic"):
+        options.check_output(ap, args.out, args.force)
+    elif args.command == "plot":
+        options.check_output(ap, args.out, True)
+    for name in ("measurements", "simulated"):
+        path = getattr(args, name, None)
+        if path and not os.path.isfile(path):
+            ap.error(f"--{name} {path} does not exist")
     if args.command == "run":
         try:
             args.inputs = [calibration.CalibrationInputs(hardness=h, loads=tuple(args.loads), rs=args.rs, ov=args.ov,
@@ -86,8 +96,7 @@ def run(args: argparse.Namespace) -> None:
     args : argparse.Namespace
         From :func:`parse`.
     """
-    from ..dem.locate import ensure_importable
-    ensure_importable()
+    options.start_yade(args)
     groups, rows, start = {}, [], time.time()
     for inputs in args.inputs:
         t = time.time()
@@ -150,8 +159,7 @@ def synthetic(args: argparse.Namespace) -> None:
         From :func:`parse`.
     """
     from ..analysis import profilometry, synthetic_scans
-    from ..dem.locate import ensure_importable
-    ensure_importable()
+    options.start_yade(args)
     rows = synthetic_scans.synthetic_measurements(args.hardness_true, args.repetitions, args.seed)
     profilometry.write_measurements_csv(args.out, rows, header=synthetic_scans.header(args.hardness_true, args.seed))
     print(f"synthetic measurements (not measured data): {args.out}")

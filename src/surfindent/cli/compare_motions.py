@@ -11,7 +11,7 @@ import time
 from ..analysis import motion_study
 from ..dem.reference_rule import MOTIONS
 from ..io.tables import write_csv
-from ..paths import RESULTS
+from ..paths import OUT
 from ..samples import default_path
 from . import options
 
@@ -33,11 +33,10 @@ def main(argv: list) -> int:
     ap = options.parser("Velocity motion of yielding spheres against the paper's position update, on four scenes.")
     ap.add_argument("--scenes", nargs="+", choices=motion_study.SCENES, default=list(motion_study.SCENES),
                     help="scenes to run (default all)")
-    ap.add_argument("--out", default=os.path.join(RESULTS, "motion", "motion_comparison.csv"),
-                    help="CSV output (default data/results/motion/motion_comparison.csv)")
+    options.add_output(ap, os.path.join(OUT, "motion", "motion_comparison.csv"), "CSV output")
     args = ap.parse_args(argv)
-    from ..dem.locate import ensure_importable
-    ensure_importable()
+    options.check_output(ap, args.out, args.force)
+    options.start_yade(args)
     runs = {"impact": motion_study.run_impact, "rain": motion_study.run_rain,
             "compression": lambda m: motion_study.run_compression(m, default_path("small")),
             "calibration": motion_study.run_calibration}

@@ -47,11 +47,12 @@ def parse(argv: list) -> tuple:
                          help="safety factor of the stiffness-based time step, in (0, 1]")
     ap.add_argument("--full-grid", action="store_true", help="build the whole 1 cm x 1 cm plate (no trimming)")
     options.add_rule(ap)
-    ap.add_argument("--out", default=None, help="HDF5 output (default out/compression/<run>.h5)")
+    options.add_output(ap, None, "HDF5 output", "out/compression/<run>.h5")
     ap.add_argument("--plot", default=None, help="PNG figure of the run (default: none)")
     options.add_checkpoints(ap, 20000)
     ap.add_argument("--keep-checkpoint", action="store_true", help="keep the checkpoint after a finished run")
     options.add_quiet(ap)
+    options.add_threads(ap)
     args = ap.parse_args(argv)
     path = args.sample or default_path(args.preset, args.sand, args.seed)
     if args.checkpoint_every < 1:
@@ -70,6 +71,9 @@ def parse(argv: list) -> tuple:
         args.out = os.path.join(OUT, "compression", run_name(inputs, args.sand, args.preset) + ".h5")
     if args.checkpoint_dir is None:
         args.checkpoint_dir = os.path.splitext(args.out)[0] + ".ckpt"
+    options.check_output(ap, args.out, args.force)
+    if args.plot:
+        options.check_output(ap, args.plot, True, "--plot")
     return args, inputs
 
 
@@ -123,8 +127,8 @@ def main(argv: list) -> int:
         Exit status.
     """
     args, inputs = parse(argv)
-    from ..dem.locate import ensure_importable
-    ensure_importable()
+    options.announce_checkpoints(args.out, args.checkpoint_dir)
+    options.start_yade(args)
     if not os.path.exists(inputs.sample):
         print(f"sample {inputs.sample} does not exist: making it (preset {args.preset}, sand {args.sand}, "
               f"seed {args.seed})", flush=True)
@@ -136,8 +140,6 @@ def main(argv: list) -> int:
     run = compression.Compression(inputs, checkpoint_dir=args.checkpoint_dir, checkpoint_every=args.checkpoint_every,
                                   progress=None if args.quiet else lambda p: print(progress_line(p), flush=True))
     run.run()
-    if run.resumed_from is not None:
-        print(f"resumed from the checkpoint at step {run.resumed_from}")
     datasets, groups, scalars = run.results()
     write_results(args.out, datasets, inputs=compression.inputs_dict(inputs, run.smp),
                   units=dict(compression.UNITS, grid_x="m", grid_y="m"), groups=groups, scalars=scalars)

@@ -8,7 +8,6 @@ fig9 / fig10: the paper's figures from the summary (elastic + plane; plastic).
 import os
 
 from ..io.readers import read_compression_summary
-from ..paths import OUT, RESULTS
 from ..reports import compression_figures, compression_summary
 from . import options
 
@@ -27,12 +26,9 @@ def main(argv: list) -> int:
     """
     ap = options.parser("Figures and summaries of the granular compression runs (paper Figs. 9 and 10).")
     ap.add_argument("what", choices=("summarize", "fig9", "fig10", "all"))
-    ap.add_argument("--runs-dir", default=os.path.join(OUT, "compression"),
-                    help="folder of the run files (default out/compression)")
+    options.add_report_folders(ap, "compression")
     ap.add_argument("--preset", default="small",
                     help="runs whose file name holds _<preset>_: small (default), full, full-tiled, ...")
-    ap.add_argument("--out-dir", default=os.path.join(RESULTS, "compression"),
-                    help="folder of the summary and figures (default data/results/compression)")
     args = ap.parse_args(argv)
     if args.what == "summarize":
         try:
@@ -41,7 +37,8 @@ def main(argv: list) -> int:
             options.die(str(e))
         print(f"{len(runs)} runs in {compression_summary.summary_path(args.out_dir, args.preset)}")
         return 0
-    runs = list(read_compression_summary(compression_summary.summary_path(args.out_dir, args.preset)).values())
+    name = os.path.basename(compression_summary.summary_path(args.out_dir, args.preset))
+    runs = list(read_compression_summary(options.summary_to_read(args.out_dir, name, "compression")).values())
     if not runs:
         options.die("no summary: run `compression_figures.py summarize` first")
     for fig in (("fig9", "fig10") if args.what == "all" else (args.what,)):

@@ -48,11 +48,12 @@ def parse(argv: list) -> tuple:
     ap.add_argument("--seed", type=int, default=defaults.seed, help=f"of the strengths (default {defaults.seed})")
     options.add_grid(ap, rs=quantity("rs").from_si(defaults.rs), ov=defaults.ov)
     options.add_rule(ap)
-    ap.add_argument("--out", default=None, help="HDF5 output (default out/crushing/<run>.h5)")
+    options.add_output(ap, None, "HDF5 output", "out/crushing/<run>.h5")
     ap.add_argument("--plot", default=None, help="PNG of Fig. 14 for this run (default: none)")
     options.add_checkpoints(ap, 50000)
     ap.add_argument("--keep-checkpoint", action="store_true", help="keep the checkpoint after a finished run")
     options.add_quiet(ap)
+    options.add_threads(ap)
     args = ap.parse_args(argv)
     if args.checkpoint_every < 1:
         ap.error("--checkpoint-every must be >= 1")
@@ -71,6 +72,9 @@ def parse(argv: list) -> tuple:
         args.out = os.path.join(OUT, "crushing", run_name(inputs) + ".h5")
     if args.checkpoint_dir is None:
         args.checkpoint_dir = os.path.splitext(args.out)[0] + ".ckpt"
+    options.check_output(ap, args.out, args.force)
+    if args.plot:
+        options.check_output(ap, args.plot, True, "--plot")
     return args, inputs
 
 
@@ -123,15 +127,13 @@ def main(argv: list) -> int:
         Exit status.
     """
     args, inputs = parse(argv)
-    from ..dem.locate import ensure_importable
-    ensure_importable()
+    options.announce_checkpoints(args.out, args.checkpoint_dir)
+    options.start_yade(args)
     start = time.time()
     target = inputs.target_force
     run = crushing.Crushing(inputs, checkpoint_dir=args.checkpoint_dir, checkpoint_every=args.checkpoint_every,
                             progress=None if args.quiet else lambda p: print(progress_line(p, target), flush=True))
     run.run()
-    if run.resumed_from is not None:
-        print(f"resumed from the checkpoint at step {run.resumed_from}")
     datasets, groups, scalars = run.results()
     write_results(args.out, datasets, inputs=crushing.inputs_dict(inputs), units=crushing.UNITS, groups=groups,
                   scalars=scalars)

@@ -7,7 +7,6 @@ fig14: Fig. 14 of the summarized runs of a sand (fig14_<sand>.png), or of the ru
 import os
 
 from ..io.readers import read_crushing_summary
-from ..paths import OUT, RESULTS
 from ..reports import crushing_summary
 from ..reports.crushing_figures import fig14
 from . import options
@@ -27,9 +26,7 @@ def main(argv: list) -> int:
     """
     ap = options.parser("The crushing summary and the paper's Fig. 14.")
     ap.add_argument("what", choices=("summarize", "fig14"))
-    ap.add_argument("--runs-dir", default=os.path.join(OUT, "crushing"), help="run files (default out/crushing)")
-    ap.add_argument("--out-dir", default=os.path.join(RESULTS, "crushing"),
-                    help="summary and figures (default data/results/crushing)")
+    options.add_report_folders(ap, "crushing")
     ap.add_argument("--sand", choices=("GB", "AT"), default=None, help="fig14: the runs of this sand (default both)")
     ap.add_argument("--runs", nargs="+", default=None, help="fig14: these runs of the summary (names)")
     args = ap.parse_args(argv)
@@ -40,7 +37,7 @@ def main(argv: list) -> int:
             options.die(str(e))
         print(f"{len(runs)} runs in {os.path.join(args.out_dir, crushing_summary.SUMMARY)} and crushing_runs.csv")
         return 0
-    runs = read_crushing_summary(os.path.join(args.out_dir, crushing_summary.SUMMARY))
+    runs = read_crushing_summary(options.summary_to_read(args.out_dir, crushing_summary.SUMMARY, "crushing"))
     if not runs:
         options.die("no crushing summary: run `crushing_figures.py summarize` first")
     if args.runs:

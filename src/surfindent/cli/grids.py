@@ -9,7 +9,7 @@ import os
 
 from ..io.tables import write_csv
 from ..models.grid import CONVENTIONS, PAPER_GRIDS
-from ..paths import RESULTS
+from ..paths import OUT
 from ..reports import grid_table
 from . import options
 
@@ -32,8 +32,9 @@ def main(argv: list) -> int:
     ap.add_argument("--convention", choices=CONVENTIONS + ("both",), default="both",
                     help="which spheres belong to the plate: tiling (the cells tile it), paper (the grown "
                          "spheres lie inside it), or both (default)")
-    ap.add_argument("--out-dir", default=RESULTS, help="folder for grids.csv and grids_fig4.png "
-                                                       "(default data/results)")
+    ap.add_argument("--out-dir", default=os.path.join(OUT, "grids"),
+                    help="folder for grids.csv, grids_fig4.png and grids_punch.csv (default out/grids; "
+                         "data/results replaces the committed ones)")
     ap.add_argument("--punch", action="store_true",
                     help="also press a flat punch into each grid and write grids_punch.csv (needs YADE, ~1 min)")
     options.add_quantity(ap, "hardness", 2.5, help="hardness H of the punched grids, > 0")
@@ -48,8 +49,7 @@ def main(argv: list) -> int:
     grid_table.fig4(rows, png_path)
     print(f"wrote {csv_path}\nwrote {png_path}")
     if args.punch:
-        from ..dem.locate import ensure_importable
-        ensure_importable()
+        options.start_yade(args)
         from ..scenarios import flat_punch
         punched = []
         for convention in conventions:

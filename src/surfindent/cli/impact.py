@@ -36,7 +36,8 @@ def parse(argv: list) -> tuple:
     options.add_quantity(ap, "dt-safety", 0.3, help="time step as a fraction of YADE's PWaveTimeStep, in (0, 1]")
     options.add_rule(ap)
     options.add_quiet(ap)
-    ap.add_argument("--out", default=os.path.join(OUT, "impact.h5"), help="HDF5 output file (default out/impact.h5)")
+    options.add_threads(ap)
+    options.add_output(ap, os.path.join(OUT, "impact.h5"))
     ap.add_argument("--plot", default=None, help="PNG figure of the run (default: none)")
     args = ap.parse_args(argv)
     try:
@@ -46,6 +47,9 @@ def parse(argv: list) -> tuple:
                                      motion=args.motion, grid_convention=args.grid_convention)
     except ValueError as e:
         ap.error(str(e))
+    options.check_output(ap, args.out, args.force)
+    if args.plot:
+        options.check_output(ap, args.plot, True, "--plot")
     return args, inputs
 
 
@@ -63,8 +67,8 @@ def main(argv: list) -> int:
         Exit status.
     """
     args, inputs = parse(argv)
-    from ..dem.locate import ensure_importable
-    ensure_importable()
+    options.announce_checkpoints(args.out)
+    options.start_yade(args)
     start = time.time()
 
     def progress(it, rec):

@@ -1,18 +1,16 @@
 """``scripts/impact_figures.py``: the paper's Figs. 5, 6a and 6b from the impact sweep, one command each.
 
-``summarize`` reads the run files of ``scripts/impact_sweep.py`` and writes the small files
-committed under data/results/impact/ (:mod:`surfindent.reports.impact_summary`). The figure
-commands read only that summary, so they work on a fresh clone.
+``summarize`` reads the run files of ``scripts/impact_sweep.py`` and writes the small summary
+files (:mod:`surfindent.reports.impact_summary`) into ``--out-dir`` (default out/impact; the
+committed ones are in data/results/impact/). The figure commands read only a summary: the
+one in ``--out-dir``, else the committed one, so they work on a fresh clone.
 """
 import os
 
 from ..io.readers import read_impact_summary
 from ..models.grid import PAPER_OV, PAPER_RS
-from ..paths import OUT, RESULTS
 from ..reports import impact_figures, impact_summary
 from . import options
-
-IMPACT_RESULTS = os.path.join(RESULTS, "impact")
 
 
 def main(argv: list) -> int:
@@ -29,10 +27,7 @@ def main(argv: list) -> int:
     """
     ap = options.parser("The paper's Figs. 5, 6a and 6b from the impact sweep, one command each.")
     ap.add_argument("what", choices=("summarize", "fig5", "fig6a", "fig6b", "all"))
-    ap.add_argument("--runs-dir", default=os.path.join(OUT, "impact"), help="folder of the sweep's run files "
-                                                                            "(default out/impact)")
-    ap.add_argument("--out-dir", default=IMPACT_RESULTS, help="folder of the summary and figures "
-                                                              "(default data/results/impact)")
+    options.add_report_folders(ap, "impact")
     args = ap.parse_args(argv)
     if args.what == "summarize":
         try:
@@ -43,7 +38,7 @@ def main(argv: list) -> int:
               "impact_runs.csv and deviation_table.csv")
         return 0
     try:
-        rows, curves, _ = read_impact_summary(os.path.join(args.out_dir, impact_summary.SUMMARY))
+        rows, curves, _ = read_impact_summary(options.summary_to_read(args.out_dir, impact_summary.SUMMARY, "impact"))
     except ValueError as e:
         options.die(f"{e}; run 'impact_figures.py summarize' first")
     for fig in (("fig5", "fig6a", "fig6b") if args.what == "all" else (args.what,)):

@@ -35,13 +35,14 @@ def main(argv: list) -> int:
                     help="full: 3 mm box, one grain's mass, 10 N; small: 1 mm box, 1/9 of it (default small)")
     ap.add_argument("--sand", choices=sorted(SANDS), default="GB", help="sand type (default GB)")
     ap.add_argument("--seed", type=int, default=1, help="seed of the loose cloud (default 1)")
-    ap.add_argument("--out", default=None, help="HDF5 file (default data/samples/<sand>_<preset>_seed<seed>.h5)")
+    options.add_output(ap, None, "HDF5 file", "data/samples/<sand>_<preset>_seed<seed>.h5")
     ap.add_argument("--tile", type=int, default=0,
                     help="instead of preparing: N x N copies of the small sample, N >= 2 (box N times wider)")
     ap.add_argument("--checkpoint-every", type=int, default=20000,
                     help="steps between checkpoints in <out without .h5>.ckpt/ (0: none); a run started again "
                          "with the same options resumes from the last one (default 20000)")
     options.add_quiet(ap)
+    options.add_threads(ap)
     args = ap.parse_args(argv)
     if args.checkpoint_every < 0:
         ap.error("--checkpoint-every must be >= 0")
@@ -53,15 +54,17 @@ def main(argv: list) -> int:
             ap.error(f"--tile copies {src}: make it first with --preset small")
         out = args.out or os.path.join(os.path.dirname(src),
                                        f"{args.sand}_small_tiled{args.tile}x{args.tile}_seed{args.seed}.h5")
+        options.check_output(ap, out, args.force)
         tile(src, args.tile, out)
         print(f"sample: {out} ({args.tile} x {args.tile} copies of {src})")
         return 0
-    from ..dem.locate import ensure_importable
-    ensure_importable()
     prep = PrepInputs(preset=args.preset, sand=args.sand, seed=args.seed)
     out = args.out or default_path(args.preset, args.sand, args.seed)
-    start = time.time()
+    options.check_output(ap, out, args.force)
     ckpt = os.path.splitext(out)[0] + ".ckpt" if args.checkpoint_every else None
+    options.announce_checkpoints(out, ckpt)
+    options.start_yade(args)
+    start = time.time()
 
     def say(message):
         print(f"{time.time() - start:7.0f} s  {message}", flush=True)

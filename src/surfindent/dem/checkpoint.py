@@ -162,6 +162,41 @@ def latest(folder: str, key: dict) -> Checkpoint:
                       data["state"])
 
 
+def saved_step(folder: str) -> int:
+    """The step of the folder's checkpoint, without reading it or checking whose it is.
+
+    Parameters
+    ----------
+    folder : str
+
+    Returns
+    -------
+    int or None
+        None if the folder holds no checkpoint (or an unreadable pointer).
+    """
+    try:
+        with open(os.path.join(folder, POINTER)) as f:
+            return int(json.load(f)["iteration"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+
+
+def unfinished(folder: str) -> list:
+    """The checkpoint folders (``*.ckpt``) in a folder that hold a checkpoint: runs never finished.
+
+    Parameters
+    ----------
+    folder : str
+
+    Returns
+    -------
+    list of (str, int)
+        ``(checkpoint folder, step)``, sorted by name.
+    """
+    found = ((path, saved_step(path)) for path in sorted(glob.glob(os.path.join(folder, "*.ckpt"))))
+    return [(path, step) for path, step in found if step is not None]
+
+
 def clear(folder: str) -> None:
     """Remove a finished run's checkpoint files (the folder stays if it holds anything else).
 

@@ -6,6 +6,8 @@ has none). YADE itself finds its plugin libraries under ``$YADE_PREFIX/lib/<mult
 yade-double`` (``/usr`` when unset), so a prefix of symlinks plus our plugin loads it
 without root.
 """
+import contextlib
+import io
 import os
 import sys
 import sysconfig
@@ -47,10 +49,12 @@ def py_dir(prefix: str = None) -> str:
 
 
 def ensure_importable(prefix: str = None) -> str:
-    """Put YADE's Python folder first on sys.path, and set YADE_PREFIX if a prefix is given.
+    """Put YADE's Python folder first on sys.path, set YADE_PREFIX if a prefix is given, import YADE quietly.
 
-    Must run before the first ``import yade``: YADE reads YADE_PREFIX at import. Under the
-    ``yade`` launcher YADE is imported already and this only checks the folder.
+    Must run before the first ``import yade``: YADE reads YADE_PREFIX and OMP_NUM_THREADS
+    at import. Run from plain python3, YADE uses one thread (as ``yade`` without ``-j``)
+    unless OMP_NUM_THREADS is set, and its "Using python version" line is not shown. Under
+    the ``yade`` launcher YADE is imported already and this only checks the folder.
 
     Parameters
     ----------
@@ -76,4 +80,10 @@ def ensure_importable(prefix: str = None) -> str:
             "(./run.sh demo does it) or point YADE_PREFIX at a prefix made by the build.")
     if path not in sys.path:
         sys.path.insert(0, path)
+    if "yade" not in sys.modules:
+        # As the launcher without -j: one thread unless OMP_NUM_THREADS says otherwise. YADE
+        # prints its Python version on import; the launcher's banner and servers never start.
+        os.environ.setdefault("OMP_NUM_THREADS", "1")
+        with contextlib.redirect_stdout(io.StringIO()):
+            import yade  # noqa: F401
     return path

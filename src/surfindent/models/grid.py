@@ -79,6 +79,8 @@ PAPER_OV = (1.5, 2.0, 3.0)
 PAPER_GRIDS = tuple((rs, ov) for rs in PAPER_RS for ov in PAPER_OV)
 CHOSEN_GRID = (0.15e-3, 2.0)
 CONVENTIONS = ("tiling", "paper")
+MAX_SPHERES = 3_000_000     # largest grid accepted (the paper's finest on 1 cm x 1 cm: 104,000)
+BYTES_PER_SPHERE = 4096     # YADE's memory per grid sphere (3.2 kB measured for a fixed sphere, plus engine state)
 
 
 @dataclass(frozen=True)
@@ -134,6 +136,16 @@ class GridSpec:
                     else "one grown sphere, 2*rs"
                 raise ValueError(f"GridSpec.{name} = {size!r} m is too small to hold a sphere: it must be "
                                  f">= {cell!r} m ({what})")
+        if self.estimated_count > MAX_SPHERES:
+            raise ValueError(f"the grid of rs = {self.rs * 1e3:g} mm, ov = {self.ov:g} on {self.L * 1e3:g} mm x "
+                             f"{self.W * 1e3:g} mm would hold about {self.estimated_count:,.0f} spheres "
+                             f"(~{self.estimated_count * BYTES_PER_SPHERE / 2**30:,.0f} GiB); at most {MAX_SPHERES:,} "
+                             f"are accepted (a larger rs or a smaller plate)")
+
+    @property
+    def estimated_count(self) -> float:
+        """Number of spheres the plate holds, from the cell area, before any is made [-]."""
+        return self.L * self.W / (self.d * self.hy)
 
     @property
     def r0(self) -> float:

@@ -33,11 +33,20 @@ class Quantity:
         SI units per typed unit (``1e-3`` for mm to m).
     help : str
         What the option means (the unit and the default are added by the command line).
+    low, high : float
+        Plausible range of the typed value [:attr:`unit`], ends included: a value outside is
+        a typing or unit mistake (a hardness of 1.7e9 GPa is Pa typed where GPa is asked),
+        refused by :meth:`check` before any work starts.
+    hint : str
+        What a value outside the range most likely is, for the message.
     """
     name: str
     unit: str
     factor: float
     help: str
+    low: float = 0.0
+    high: float = float("inf")
+    hint: str = ""
 
     def to_si(self, text: str) -> float:
         """The typed value in SI units.
@@ -53,6 +62,35 @@ class Quantity:
             ``float(text) * factor`` [SI].
         """
         return float(text) * self.factor
+
+    def check(self, text: str) -> float:
+        """The typed value in SI units, refused when it lies outside the plausible range.
+
+        Parameters
+        ----------
+        text : str or float
+            Value in :attr:`unit`.
+
+        Returns
+        -------
+        float
+            As :meth:`to_si`.
+
+        Raises
+        ------
+        ValueError
+            Not a number, or outside ``[low, high]``; the message names the unit and the range.
+        """
+        try:
+            typed = float(text)
+        except (TypeError, ValueError):
+            raise ValueError(f"{text!r} is not a number") from None
+        if not self.low <= typed <= self.high:
+            unit = f" {self.unit}" if self.unit != "-" else ""
+            hint = f"; {self.hint}" if self.hint else ""
+            raise ValueError(f"{text}{unit} is outside the plausible range "
+                             f"{self.low:g} to {self.high:g}{unit}{hint}")
+        return self.to_si(text)
 
     def from_si(self, value: float) -> float:
         """A SI value in the typed unit.
@@ -96,22 +134,26 @@ class Quantity:
 
 
 QUANTITIES = {q.name: q for q in (
-    Quantity("rs", "mm", MM, "grid sphere radius rs, > 0"),
-    Quantity("ov", "-", 1.0, "grid overlap factor ov >= 1 (1 = touching spheres)"),
-    Quantity("hardness", "GPa", GPA, "hardness H of the surface, > 0"),
-    Quantity("velocity", "m/s", 1.0, "impact speed V, > 0"),
-    Quantity("radius", "mm", MM, "indenter radius R_p, > 0"),
-    Quantity("path", "mm", MM, "loading path of the plane, > 0"),
-    Quantity("dt-safety", "-", 1.0, "time step safety factor, in (0, 1]"),
-    Quantity("inertial", "-", 1.0, "inertial number that sets the plane speed, in (0, 0.1]"),
-    Quantity("speed-factor", "-", 1.0, "ball speed relative to the quasi-static criterion"),
-    Quantity("loads", "N", 1.0, "increasing load levels"),
-    Quantity("min-load", "N", 1.0, "fit the indents at loads >= this"),
-    Quantity("hardness-true", "GPa", GPA, "hardness H the synthetic data are made with"),
-    Quantity("pressure", "MPa", MPA, "nominal pressure to reach: load over the grain's cross-section pi d0^2/4"),
-    Quantity("cohesion", "MPa", MPA, "bond strength of wet sand-sand contacts (force: cohesion x smaller radius^2)"),
-    Quantity("approach-speed", "m/s", 1.0, "speed of the top plate far from the target load"),
-    Quantity("load-factor", "-", 1.0, "multiplies the target load (1: the nominal pressure)"),
+    Quantity("rs", "mm", MM, "grid sphere radius rs, > 0", 0.005, 5.0, "rs is typed in mm (0.15, not 150e-6)"),
+    Quantity("ov", "-", 1.0, "grid overlap factor ov >= 1 (1 = touching spheres)", 1.0, 10.0),
+    Quantity("hardness", "GPa", GPA, "hardness H of the surface, > 0", 0.01, 100.0,
+             "H is typed in GPa (1.7, not 1.7e9); above 100 GPa is not a metal"),
+    Quantity("velocity", "m/s", 1.0, "impact speed V, > 0", 1e-4, 1000.0),
+    Quantity("radius", "mm", MM, "indenter radius R_p, > 0", 0.01, 1000.0, "R_p is typed in mm (10, not 0.01)"),
+    Quantity("path", "mm", MM, "loading path of the plane, > 0", 1e-4, 10.0, "the path is typed in mm (0.22)"),
+    Quantity("dt-safety", "-", 1.0, "time step safety factor, in (0, 1]", 1e-6, 1.0),
+    Quantity("inertial", "-", 1.0, "inertial number that sets the plane speed, in (0, 0.1]", 1e-7, 0.1),
+    Quantity("speed-factor", "-", 1.0, "ball speed relative to the quasi-static criterion", 1e-6, 1e3),
+    Quantity("loads", "N", 1.0, "increasing load levels", 1e-3, 1e6, "loads are typed in N"),
+    Quantity("min-load", "N", 1.0, "fit the indents at loads >= this", 0.0, 1e6, "loads are typed in N"),
+    Quantity("hardness-true", "GPa", GPA, "hardness H the synthetic data are made with", 0.01, 100.0,
+             "H is typed in GPa (2.3, not 2.3e9)"),
+    Quantity("pressure", "MPa", MPA, "nominal pressure to reach: load over the grain's cross-section pi d0^2/4",
+             1.0, 1e5, "the pressure is typed in MPa (900, not 900e6)"),
+    Quantity("cohesion", "MPa", MPA, "bond strength of wet sand-sand contacts (force: cohesion x smaller radius^2)",
+             0.0, 1e4, "the bond strength is typed in MPa"),
+    Quantity("approach-speed", "m/s", 1.0, "speed of the top plate far from the target load", 1e-6, 100.0),
+    Quantity("load-factor", "-", 1.0, "multiplies the target load (1: the nominal pressure)", 1e-3, 100.0),
 )}
 
 

@@ -107,6 +107,7 @@ class CalibrationInputs:
                                  f"expected indent ({need * 1e3:.3g} mm at {loads[-1]:g} N)")
         if 2 * self.ball_radius < 4 * self.rs:
             raise ValueError("calibration: the ball must be much larger than the grid spheres")
+        self.grid_spec()  # refuses a grid too large to build, before anything is allocated
 
     def contact_radius_estimate(self) -> float:
         """sqrt(2 R h) at the largest load, h = F/(2 pi R H) (ideal plasticity) [m]."""
@@ -117,6 +118,12 @@ class CalibrationInputs:
         """Grid edge [m]: given, or 3 contact radii plus 6 spacings on each side."""
         return self.plate if self.plate is not None else \
             2 * (1.5 * self.contact_radius_estimate() + 6 * 2 * self.rs / self.ov)
+
+    def grid_spec(self) -> GridSpec:
+        """The square grid plate, centred on the ball's axis."""
+        size = self.plate_size()
+        return GridSpec(rs=self.rs, ov=self.ov, L=size, W=size, x0=-size / 2, y0=-size / 2,
+                        convention=self.grid_convention)
 
     def yield_overlap(self, area_per_sphere: float) -> float:
         """Hertz overlap of a grid sphere at its yield load against the ball.
@@ -154,8 +161,7 @@ def build(inputs: CalibrationInputs) -> tuple:
     steel, ball_mat = frict_mat(STEEL), frict_mat(BALL_STEEL)
     O.materials.append([steel, ball_mat])
     size = inputs.plate_size()
-    spec = GridSpec(rs=inputs.rs, ov=inputs.ov, L=size, W=size, x0=-size / 2, y0=-size / 2,
-                    convention=inputs.grid_convention)
+    spec = inputs.grid_spec()
     grid_ids, props = add_grid(spec, material=steel, disc=(0.0, 0.0, size / 2))
     a_s = scene_area_per_sphere(spec, props)
     top = max(O.bodies[i].state.pos[2] + O.bodies[i].shape.radius for i in grid_ids)

@@ -103,6 +103,24 @@ class CompressionInputs:
         for ok, msg in checks:
             if not ok:
                 raise ValueError(f"compression: {msg}")
+        if self.mode != "plane":
+            self.grid_spec()  # refuses a grid too large to build, before anything is allocated
+
+    def grid_spec(self, centre: float = 0.0) -> GridSpec:
+        """The square grid plate of side grid_size, free face at z = 0.
+
+        Parameters
+        ----------
+        centre : float, optional
+            x and y of its centre [m] (the sample box's centre).
+
+        Returns
+        -------
+        GridSpec
+        """
+        half = self.grid_size / 2.0
+        return GridSpec(rs=self.rs, ov=self.ov, L=self.grid_size, W=self.grid_size,
+                        convention=self.grid_convention, x0=centre - half, y0=centre - half, top_z=0.0)
 
     @property
     def plastic(self) -> bool:
@@ -145,11 +163,7 @@ def build(inputs: CompressionInputs, smp: Sample) -> Scene:
     O.materials.append([grain_mat, steel_mat])
     grid_ids, a_s = [], float("nan")
     if inputs.mode != "plane":
-        half = inputs.grid_size / 2.0
-        centre = smp.box / 2.0
-        spec = GridSpec(rs=inputs.rs, ov=inputs.ov, L=inputs.grid_size, W=inputs.grid_size,
-                        convention=inputs.grid_convention,
-                        x0=centre - half, y0=centre - half, top_z=0.0)
+        spec = inputs.grid_spec(centre=smp.box / 2.0)
         margin = inputs.rs + spec.d
         trim = None if inputs.full_grid else (0.0, smp.box, 0.0, smp.box, margin)
         grid_ids, props = add_grid(spec, material=steel_mat, trim=trim)

@@ -148,6 +148,7 @@ class CrushingInputs:
             if not ok:
                 raise ValueError(f"crushing: {msg}")
         self.breakage()          # its own checks
+        self.grid_spec()         # refuses a grid too large to build, before anything is allocated
 
     @property
     def diameter(self) -> float:
@@ -163,6 +164,24 @@ class CrushingInputs:
     def plate_size(self) -> float:
         """Side of each plate [m]."""
         return PRESETS[self.preset].plate_factor * self.diameter
+
+    def grid_spec(self, top_z: float = 0.0, facing: str = "up") -> GridSpec:
+        """One plate's grid (both are alike): square, centred on the grain's axis.
+
+        Parameters
+        ----------
+        top_z : float, optional
+            Height of the free face [m].
+        facing : str, optional
+            "up" (bottom plate) or "down" (top plate).
+
+        Returns
+        -------
+        GridSpec
+        """
+        size = self.plate_size
+        return GridSpec(rs=self.rs, ov=self.ov, L=size, W=size, x0=-size / 2, y0=-size / 2, top_z=top_z,
+                        facing=facing, convention=self.grid_convention)
 
     def breakage(self) -> BreakageParameters:
         """The strength and limit of the grains.
@@ -202,12 +221,10 @@ def build(inputs: CrushingInputs) -> CrushingScene:
     sand = SANDS[inputs.sand]
     steel, grain_mat = frict_mat(STEEL), cohesive_mat(sand, inputs.cohesion if inputs.wet else 0.0)
     O.materials.append([steel, grain_mat])
-    d0, size = inputs.diameter, inputs.plate_size
+    d0 = inputs.diameter
     gap = 1e-6 * d0
-    common = dict(rs=inputs.rs, ov=inputs.ov, L=size, W=size, x0=-size / 2, y0=-size / 2,
-                  convention=inputs.grid_convention)
-    bottom_spec = GridSpec(top_z=0.0, facing="up", **common)
-    top_spec = GridSpec(top_z=d0 + 2 * gap, facing="down", **common)
+    bottom_spec = inputs.grid_spec()
+    top_spec = inputs.grid_spec(top_z=d0 + 2 * gap, facing="down")
     bottom_ids, props = add_grid(bottom_spec, material=steel, mask=masks.GRID)
     top_ids, _ = add_grid(top_spec, material=steel, mask=masks.GRID_TOP)
     a_s = scene_area_per_sphere(bottom_spec, props)

@@ -94,6 +94,8 @@ class ImpactInputs:
         for ok, msg in checks:
             if not (ok and all(math.isfinite(v) for v in numbers)):
                 raise ValueError(f"impact: {msg}" if not ok else "impact: inputs must be finite")
+        if not self.plane:
+            self.grid_spec()  # refuses a grid too large to build, before anything is allocated
 
     @property
     def plastic(self) -> bool:
@@ -124,6 +126,12 @@ class ImpactInputs:
             a = math.sqrt(r * self.hertz()[0])
         return 1.2 * a + 4.0 * 2.0 * self.rs / self.ov
 
+    def grid_spec(self) -> GridSpec:
+        """The square grid plate around the footprint disc, centred on the axis, free face at z = 0."""
+        size = 2.0 * self.footprint_radius() + 4.0 * self.rs
+        return GridSpec(rs=self.rs, ov=self.ov, L=size, W=size, x0=-size / 2, y0=-size / 2, top_z=0.0,
+                        convention=self.grid_convention)
+
 
 def build(inputs: ImpactInputs) -> tuple:
     """Reset YADE's current scene; build surface, indenter and engines.
@@ -148,9 +156,7 @@ def build(inputs: ImpactInputs) -> tuple:
         grid_ids, a_s, top = [], float("nan"), 0.0
     else:
         radius = inputs.footprint_radius()
-        size = 2.0 * radius + 4.0 * inputs.rs
-        spec = GridSpec(rs=inputs.rs, ov=inputs.ov, L=size, W=size, x0=-size / 2, y0=-size / 2, top_z=0.0,
-                        convention=inputs.grid_convention)
+        spec = inputs.grid_spec()
         grid_ids, props = add_grid(spec, material=mat, disc=(0.0, 0.0, radius))
         a_s = scene_area_per_sphere(spec, props)
         top = max(O.bodies[i].state.pos[2] + O.bodies[i].shape.radius for i in grid_ids)

@@ -1,7 +1,10 @@
 """Run many YADE scenario processes in parallel: resumable, lock-protected, with progress.
 
-Each job is one ``yade <yade_args> -x <script> <args> --out <path>`` process (YADE's scene is
-a singleton). A job whose output file exists and is complete (``is_complete``) is
+Each job is one ``python3 <script> <args> --threads <threads> --out <path> --force`` process
+(YADE's scene is a singleton), started with this process's Python (Debian's, which the
+scripts insist on), not through the ``yade`` launcher: no banner, no Python prompt or XMLRPC
+server opened. ``--force`` because the pool owns its folder: only an incomplete or unreadable
+file is ever replaced. A job whose output file exists and is complete (``is_complete``) is
 skipped, so a killed batch resumes where it stopped; a job being computed is marked by a
 lock file holding its process id, so several batch commands may share an output folder.
 Each job's log is kept beside its output (``<path without .h5>.log``).
@@ -9,8 +12,9 @@ Each job's log is kept beside its output (``<path without .h5>.log``).
 import concurrent.futures
 import os
 import subprocess
+import sys
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from ..io.hdf5 import is_complete
 
@@ -31,15 +35,15 @@ class Job:
         Output file.
     cost : float
         Relative cost estimate (scheduling, time left).
-    yade_args : list of str
-        Arguments of the ``yade`` launcher.
+    threads : int
+        YADE's threads in the job (``--threads``).
     """
     name: str
     script: str
     args: list
     path: str
     cost: float = 1.0
-    yade_args: list = field(default_factory=lambda: ["-n"])
+    threads: int = 1
 
 
 def claim(path: str) -> str:
@@ -87,7 +91,7 @@ def run_job(job: Job) -> tuple:
     try:
         start = time.time()
         log = job.path[:-3] + ".log"
-        cmd = ["yade", *job.yade_args, "-x", job.script, *job.args, "--out", job.path]
+        cmd = [sys.executable, job.script, *job.args, "--threads", str(job.threads), "--out", job.path, "--force"]
         with open(log, "w") as f:
             rc = subprocess.run(cmd, stdout=f, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL).returncode
         ok = rc == 0 and is_complete(job.path)

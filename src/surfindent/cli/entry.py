@@ -1,0 +1,55 @@
+"""How every command runs: one-line errors with exit status 2, and Ctrl-C as a normal stop.
+
+:func:`run` calls a command's ``main(argv)``. A ValueError or OSError (bad input, a missing
+or unreadable file, an output that cannot be written) is printed as one line,
+``<command>: error: <message>``, with exit status 2, no traceback
+(``SURFINDENT_DEBUG=1`` shows it). Ctrl-C prints the step the run had reached and that the
+same command starts it again, from its last checkpoint for the scenarios that write them
+(compression, crushing, sample preparation), with exit status 130.
+"""
+import os
+import sys
+
+
+def current_step() -> int:
+    """The step of YADE's current scene, or -1 if YADE is not loaded.
+
+    Returns
+    -------
+    int
+    """
+    if "yade" not in sys.modules:
+        return -1
+    from yade import O
+    return O.iter
+
+
+def run(main, argv: list, name: str) -> int:
+    """Run a command's main function.
+
+    Parameters
+    ----------
+    main : callable
+        ``main(argv) -> int``.
+    argv : list of str
+    name : str
+        The command's name, for messages.
+
+    Returns
+    -------
+    int
+        The exit status.
+    """
+    try:
+        return main(argv) or 0
+    except KeyboardInterrupt:
+        step = current_step()
+        where = f" at step {step}" if step >= 0 else ""
+        print(f"\n{name}: interrupted{where}; run the same command to resume (runs with checkpoints go on from the "
+              "last one, the others start again)", file=sys.stderr)
+        return 130
+    except (ValueError, OSError) as e:
+        if os.environ.get("SURFINDENT_DEBUG"):
+            raise
+        print(f"{name}: error: {e} (SURFINDENT_DEBUG=1 shows where)", file=sys.stderr)
+        return 2
