@@ -1,7 +1,7 @@
 """Folders of the checkout the package runs from (it runs from ``src/``, not installed).
 
 REPO the checkout; DATA its committed inputs and results (``data/``); OUT the default
-folder of new results (``out/``, not committed).
+folder of new results (``out/``, not committed; ``$SURFINDENT_OUT`` when set).
 """
 import os
 
@@ -9,4 +9,4 @@ REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 DATA = os.path.join(REPO, "data")
 RESULTS = os.path.join(DATA, "results")
 SAMPLES = os.path.join(DATA, "samples")
-OUT = os.path.join(REPO, "out")
+OUT = os.environ.get("SURFINDENT_OUT") or os.path.join(REPO, "out")

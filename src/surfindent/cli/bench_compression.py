@@ -64,7 +64,8 @@ def main(argv: list) -> int:
         Exit status.
     """
     ap = options.parser("Speed, rate independence and trimming of the granular compression.")
-    ap.add_argument("--seconds", type=float, default=300.0, help="wall time of the full-preset segment [s]")
+    ap.add_argument("--seconds", type=float, default=300.0,
+                    help="wall time of the full-preset segment [s] (default 300)")
     ap.add_argument("--full-sample", default=None,
                     help="full-size sample file (default: the full preset's, else 3 x 3 tiles of the small one)")
     ap.add_argument("--skip-trim", action="store_true", help="do not run the untrimmed-grid comparison")

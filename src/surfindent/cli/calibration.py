@@ -51,7 +51,8 @@ def parse(argv: list) -> argparse.Namespace:
     options.add_threads(r)
     options.add_output(r, os.path.join(NEW, "calibration.h5"), "HDF5 output; a CSV is written beside it")
     f = sub.add_parser("fit", help="fit H to measured depths and diameters", allow_abbrev=False)
-    f.add_argument("--measurements", required=True, help="CSV: load_N, depth_mm, diameter_mm, repetition")
+    f.add_argument("--measurements", required=True,
+                   help="CSV: load_N, depth_mm, diameter_mm, repetition (required)")
     f.add_argument("--simulated", default=COMMITTED_H5,
                    help="HDF5 of 'run' (default the committed one, data/results/calibration/calibration.h5)")
     options.add_quantity(f, "min-load", 2000.0)
@@ -62,7 +63,7 @@ def parse(argv: list) -> argparse.Namespace:
     y.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
     options.add_output(y, os.path.join(NEW, "synthetic_measurements.csv"), "CSV output")
     p = sub.add_parser("plot", help="draw Fig. 13", allow_abbrev=False)
-    p.add_argument("--measurements", help="CSV of measurements to add (optional)")
+    p.add_argument("--measurements", help="CSV of measurements to add (default none)")
     p.add_argument("--simulated", default=COMMITTED_H5,
                    help="HDF5 of 'run' (default the committed one, data/results/calibration/calibration.h5)")
     p.add_argument("--out", default=os.path.join(NEW, "fig13.png"),

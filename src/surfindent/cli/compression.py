@@ -127,7 +127,6 @@ def main(argv: list) -> int:
         Exit status.
     """
     args, inputs = parse(argv)
-    options.announce_checkpoints(args.out, args.checkpoint_dir)
     options.start_yade(args)
     if not os.path.exists(inputs.sample):
         print(f"sample {inputs.sample} does not exist: making it (preset {args.preset}, sand {args.sand}, "
@@ -139,6 +138,7 @@ def main(argv: list) -> int:
     start = time.time()
     run = compression.Compression(inputs, checkpoint_dir=args.checkpoint_dir, checkpoint_every=args.checkpoint_every,
                                   progress=None if args.quiet else lambda p: print(progress_line(p), flush=True))
+    options.announce_checkpoints(args.out, args.checkpoint_dir, run.key())
     run.run()
     datasets, groups, scalars = run.results()
     write_results(args.out, datasets, inputs=compression.inputs_dict(inputs, run.smp),

@@ -30,6 +30,7 @@ def main(argv: list) -> int:
     ap.add_argument("--preset", default="small",
                     help="runs whose file name holds _<preset>_: small (default), full, full-tiled, ...")
     args = ap.parse_args(argv)
+    os.makedirs(args.out_dir, exist_ok=True)
     if args.what == "summarize":
         try:
             runs = compression_summary.summarize(args.runs_dir, args.preset, args.out_dir)

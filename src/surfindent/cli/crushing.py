@@ -38,7 +38,7 @@ def parse(argv: list) -> tuple:
     options.add_quantity(ap, "hardness", defaults.hardness / 1e9, help="hardness H of indentable plates, > 0")
     ap.add_argument("--dry", action="store_true", help="no cohesion between fragments (default: wet, bonded)")
     ap.add_argument("--preset", choices=sorted(PRESETS), default="full",
-                    help="full (breakage limit 0.1 mm, plates 4 d0) or small (0.6 mm: one break; minutes)")
+                    help="full (default: breakage limit 0.1 mm, plates 4 d0) or small (0.6 mm: one break; minutes)")
     options.add_quantity(ap, "pressure", defaults.pressure / 1e6)
     options.add_quantity(ap, "load-factor", defaults.load_factor)
     options.add_quantity(ap, "approach-speed", defaults.approach_speed)
@@ -127,12 +127,12 @@ def main(argv: list) -> int:
         Exit status.
     """
     args, inputs = parse(argv)
-    options.announce_checkpoints(args.out, args.checkpoint_dir)
     options.start_yade(args)
     start = time.time()
     target = inputs.target_force
     run = crushing.Crushing(inputs, checkpoint_dir=args.checkpoint_dir, checkpoint_every=args.checkpoint_every,
                             progress=None if args.quiet else lambda p: print(progress_line(p, target), flush=True))
+    options.announce_checkpoints(args.out, args.checkpoint_dir, run.key())
     run.run()
     datasets, groups, scalars = run.results()
     write_results(args.out, datasets, inputs=crushing.inputs_dict(inputs), units=crushing.UNITS, groups=groups,

@@ -28,8 +28,10 @@ def main(argv: list) -> int:
     ap.add_argument("what", choices=("summarize", "fig14"))
     options.add_report_folders(ap, "crushing")
     ap.add_argument("--sand", choices=("GB", "AT"), default=None, help="fig14: the runs of this sand (default both)")
-    ap.add_argument("--runs", nargs="+", default=None, help="fig14: these runs of the summary (names)")
+    ap.add_argument("--runs", nargs="+", default=None,
+                    help="fig14: these runs of the summary (names; default all, by sand)")
     args = ap.parse_args(argv)
+    os.makedirs(args.out_dir, exist_ok=True)
     if args.what == "summarize":
         try:
             runs = crushing_summary.summarize(args.runs_dir, args.out_dir)

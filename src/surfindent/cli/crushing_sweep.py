@@ -30,7 +30,8 @@ def main(argv: list) -> int:
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="parallel YADE processes (default: cores)")
     ap.add_argument("--runs-dir", default=os.path.join(OUT, "crushing"), help="folder of the run files "
                                                                               "(default out/crushing)")
-    ap.add_argument("--only", nargs="+", default=None, help="run only these runs (names, e.g. GB_full_H2.5_wet)")
+    ap.add_argument("--only", nargs="+", default=None,
+                    help="run only these runs (names, e.g. GB_full_H2.5_wet; default all)")
     ap.add_argument("--dry-run", action="store_true", help="list the runs to do, run nothing")
     args = ap.parse_args(argv)
     if args.jobs < 1:

@@ -2,7 +2,7 @@
 
 :func:`run` calls a command's ``main(argv)``. A ValueError or OSError (bad input, a missing
 or unreadable file, an output that cannot be written) is printed as one line,
-``<command>: error: <message>``, with exit status 2, no traceback
+``<command>.py: error: <message>``, with exit status 2, no traceback
 (``SURFINDENT_DEBUG=1`` shows it). Ctrl-C prints the step the run had reached and that the
 same command starts it again, from its last checkpoint for the scenarios that write them
 (compression, crushing, sample preparation), with exit status 130.
@@ -24,6 +24,26 @@ def current_step() -> int:
     return O.iter
 
 
+def interrupted(name: str) -> int:
+    """Say where Ctrl-C stopped the run and how to go on.
+
+    Parameters
+    ----------
+    name : str
+        The command, for the message.
+
+    Returns
+    -------
+    int
+        130, the exit status of a run stopped by SIGINT.
+    """
+    step = current_step()
+    where = f" at step {step}" if step >= 0 else ""
+    print(f"\n{name}: interrupted{where}; run the same command to resume (runs with checkpoints go on from the "
+          "last one, the others start again)", file=sys.stderr)
+    return 130
+
+
 def run(main, argv: list, name: str) -> int:
     """Run a command's main function.
 
@@ -33,21 +53,24 @@ def run(main, argv: list, name: str) -> int:
         ``main(argv) -> int``.
     argv : list of str
     name : str
-        The command's name, for messages.
+        The command's name (``NAME`` of ``scripts/NAME.py``), for messages.
 
     Returns
     -------
     int
         The exit status.
     """
+    name = f"{name}.py"
     try:
         return main(argv) or 0
     except KeyboardInterrupt:
-        step = current_step()
-        where = f" at step {step}" if step >= 0 else ""
-        print(f"\n{name}: interrupted{where}; run the same command to resume (runs with checkpoints go on from the "
-              "last one, the others start again)", file=sys.stderr)
-        return 130
+        return interrupted(name)
+    except RuntimeError as e:
+        # Ctrl-C inside a Python call made by YADE's C++ (a PyRunner, O.load) comes back as
+        # YADE's RuntimeError quoting the KeyboardInterrupt
+        if "KeyboardInterrupt" in str(e):
+            return interrupted(name)
+        raise
     except (ValueError, OSError) as e:
         if os.environ.get("SURFINDENT_DEBUG"):
             raise

@@ -85,7 +85,10 @@ def main(argv: list) -> int:
     print(f"max force {result['force'].max():.4g} N, max displacement {result['displacement'].max() * 1e3:.4f} mm")
     if theory is not None:
         iv = result["indentation_volume"][-1]
-        print(f"I_V = {iv * 1e9:.4f} mm³, eq. 10: {theory * 1e9:.4f} mm³ ({(iv / theory - 1) * 100:+.1f} %)")
+        if iv > 0:
+            print(f"I_V = {iv * 1e9:.4f} mm³, eq. 10: {theory * 1e9:.4f} mm³ ({(iv / theory - 1) * 100:+.1f} %)")
+        else:
+            print(f"I_V = 0 mm³: no grid sphere yielded (eq. 10, which assumes they do: {theory * 1e9:.4g} mm³)")
     if args.plot:
         from ..reports.impact_figures import impact_run
         os.makedirs(os.path.dirname(os.path.abspath(args.plot)), exist_ok=True)

@@ -29,6 +29,7 @@ def main(argv: list) -> int:
     ap.add_argument("what", choices=("summarize", "fig5", "fig6a", "fig6b", "all"))
     options.add_report_folders(ap, "impact")
     args = ap.parse_args(argv)
+    os.makedirs(args.out_dir, exist_ok=True)
     if args.what == "summarize":
         try:
             rows = impact_summary.summarize(args.runs_dir, args.out_dir)

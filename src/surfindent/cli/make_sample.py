@@ -37,7 +37,8 @@ def main(argv: list) -> int:
     ap.add_argument("--seed", type=int, default=1, help="seed of the loose cloud (default 1)")
     options.add_output(ap, None, "HDF5 file", "data/samples/<sand>_<preset>_seed<seed>.h5")
     ap.add_argument("--tile", type=int, default=0,
-                    help="instead of preparing: N x N copies of the small sample, N >= 2 (box N times wider)")
+                    help="instead of preparing: N x N copies of the small sample, N >= 2 (box N times wider; "
+                         "default 0: prepare)")
     ap.add_argument("--checkpoint-every", type=int, default=20000,
                     help="steps between checkpoints in <out without .h5>.ckpt/ (0: none); a run started again "
                          "with the same options resumes from the last one (default 20000)")

@@ -233,7 +233,7 @@ def check_output(ap, path: str, force: bool, option: str = "--out") -> None:
         ap.error(f"{option} {path} cannot be written: {e.strerror or e}")
 
 
-def announce_checkpoints(out: str, own: str = None) -> None:
+def announce_checkpoints(out: str, own: str = None, key: dict = None) -> None:
     """Say, at the start of a run, that it resumes, and which other runs beside it never finished.
 
     Parameters
@@ -242,11 +242,16 @@ def announce_checkpoints(out: str, own: str = None) -> None:
         The run's output file: checkpoint folders beside it are looked at.
     own : str, optional
         The run's own checkpoint folder.
+    key : dict, optional
+        The run's checkpoint key (with ``own``): a checkpoint of another run is refused here,
+        before any work, with the one-line error of :func:`surfindent.dem.checkpoint.latest`.
     """
     from ..dem import checkpoint
     own = os.path.abspath(own) if own else None
-    if own is not None and checkpoint.saved_step(own) is not None:
-        print(f"resuming from the checkpoint at step {checkpoint.saved_step(own)} in {own}", flush=True)
+    if own is not None and key is not None:
+        step = checkpoint.resumable_step(own, key)
+        if step is not None:
+            print(f"resuming from the checkpoint at step {step} in {own}", flush=True)
     for path, step in checkpoint.unfinished(os.path.dirname(os.path.abspath(out))):
         if os.path.abspath(path) != own:
             print(f"note: {path} holds a run stopped at step {step}: its own command resumes it "
@@ -307,5 +312,5 @@ def die(message: str) -> None:
     ------
     SystemExit
     """
-    print(f"error: {message}", file=sys.stderr)
+    print(f"{os.path.basename(sys.argv[0])}: error: {message}", file=sys.stderr)
     raise SystemExit(2)

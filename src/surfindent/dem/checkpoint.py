@@ -148,6 +148,16 @@ def latest(folder: str, key: dict) -> Checkpoint:
     ValueError
         When the checkpoint belongs to a run with another key.
     """
+    p = _pointer(folder, key)
+    if p is None:
+        return None
+    with open(os.path.join(folder, p["records"])) as f:
+        data = json.load(f)
+    return Checkpoint(p["iteration"], os.path.join(folder, p["scene"]), data["records"], data["snapshots"],
+                      data["state"])
+
+
+def _pointer(folder, key):
     pointer = os.path.join(folder, POINTER)
     if not os.path.isfile(pointer):
         return None
@@ -156,10 +166,29 @@ def latest(folder: str, key: dict) -> Checkpoint:
     if p["key_hash"] != key_hash(key):
         raise ValueError(f"the checkpoint in {folder} belongs to another run (other inputs or sample, or another "
                          "YADE or plugin version): delete the folder or give another checkpoint folder")
-    with open(os.path.join(folder, p["records"])) as f:
-        data = json.load(f)
-    return Checkpoint(p["iteration"], os.path.join(folder, p["scene"]), data["records"], data["snapshots"],
-                      data["state"])
+    return p
+
+
+def resumable_step(folder: str, key: dict) -> int:
+    """The step a run with this key resumes from, checked as :func:`latest` does, without reading the records.
+
+    Parameters
+    ----------
+    folder : str
+    key : dict
+
+    Returns
+    -------
+    int or None
+        None if the folder holds no checkpoint.
+
+    Raises
+    ------
+    ValueError
+        When the checkpoint belongs to a run with another key.
+    """
+    p = _pointer(folder, key)
+    return None if p is None else int(p["iteration"])
 
 
 def saved_step(folder: str) -> int:

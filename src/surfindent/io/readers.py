@@ -17,8 +17,10 @@ compression summary
     group ``runs/<run>`` per compression run: thinned curves, ``snapshots``, and the
     inputs and scalars as JSON attributes. :func:`read_compression_summary`.
 
-Every reader raises ValueError, naming the file, for a missing or unfinished file.
+Every reader raises ValueError, naming the file, for a missing, unfinished or foreign file
+(one without the datasets its format has).
 """
+import contextlib
 import json
 import os
 from dataclasses import dataclass
@@ -34,6 +36,19 @@ def _require(path, what):
     if not is_complete(path):
         state = "does not exist" if not os.path.exists(path) else "is not a complete file (interrupted or foreign)"
         raise ValueError(f"{path} {state}: expected {what}")
+
+
+@contextlib.contextmanager
+def _open(path, what, complete=True):
+    """The file open for reading; a missing dataset, group or attribute is a ValueError naming it."""
+    import h5py
+    if complete:
+        _require(path, what)
+    try:
+        with h5py.File(path, "r") as f:
+            yield f
+    except KeyError as e:
+        raise ValueError(f"{path} is not {what}: {e.args[0] if e.args else e}") from None
 
 
 def _group(g):
@@ -60,8 +75,7 @@ def read_run(path: str) -> dict:
         attributes (facts of the run).
     """
     import h5py
-    _require(path, "a run file")
-    with h5py.File(path, "r") as f:
+    with _open(path, "a run file") as f:
         out = {k: (v[()] if isinstance(v, h5py.Dataset) else _group(v)) for k, v in f.items() if k not in NOT_DATA}
         out["inputs"] = {k: decode_attr(v) for k, v in f["inputs"].attrs.items()}
         out["versions"] = {k: decode_attr(v) for k, v in f["versions"].attrs.items()}
@@ -133,9 +147,7 @@ def read_sample(path: str) -> Sample:
     -------
     Sample
     """
-    import h5py
-    _require(path, "a sample file (make it with scripts/make_sample.py)")
-    with h5py.File(path, "r") as f:
+    with _open(path, "a sample file (make it with scripts/make_sample.py)") as f:
         inp = f["inputs"].attrs
         return Sample(positions=f["positions"][()], radii=f["radii"][()], plane_z=float(f.attrs["plane_z"]),
                       box=float(f.attrs["box"]), preload=float(inp["preload"]), sand=str(inp["sand"]),
@@ -158,8 +170,7 @@ def read_impact_summary(path: str) -> tuple:
         file summarized (dict).
     """
     import h5py
-    _require(path, "an impact summary (impact_figures.py summarize)")
-    with h5py.File(path, "r") as f:
+    with _open(path, "an impact summary (impact_figures.py summarize)") as f:
         columns = {k: v[()] for k, v in f.items() if isinstance(v, h5py.Dataset)}
         n = len(columns["name"])
         rows = [{c: (a[i].decode() if a.dtype.kind == "S" else a[i].item()) for c, a in columns.items()}
@@ -186,12 +197,10 @@ def read_crushing_summary(path: str) -> dict:
         Run name -> run, structured as :func:`read_run` returns a run file (records, groups
         bottom, top, fragments, events, overlap; "inputs", "scalars", "versions").
     """
-    import h5py
     if not os.path.exists(path):
         return {}
-    _require(path, "a crushing summary (crushing_figures.py summarize)")
     runs = {}
-    with h5py.File(path, "r") as f:
+    with _open(path, "a crushing summary (crushing_figures.py summarize)") as f:
         for name, g in f["runs"].items():
             run = _group(g)
             for key in ("inputs", "scalars", "versions"):
@@ -218,23 +227,21 @@ def read_compression_summary(path: str) -> dict:
         array}, "path_stats": {name: array} (runs that recorded them), "inputs": dict,
         "scalars": dict}.
     """
-    import h5py
     if not os.path.exists(path):
         return {}
     runs = {}
     # summaries written before the completeness mark existed have none (they were written
     # atomically all the same), so an open failure is the test here
     try:
-        f = h5py.File(path, "r")
+        with _open(path, "a compression summary (compression_figures.py summarize)", complete=False) as f:
+            for name, g in f["runs"].items():
+                run = {k: g[k][()] for k in COMPRESSION_CURVES}
+                run["snapshots"] = {k: v[()] for k, v in g["snapshots"].items()}
+                if "path_stats" in g:
+                    run["path_stats"] = {k: v[()] for k, v in g["path_stats"].items()}
+                run["inputs"] = json.loads(g.attrs["inputs"])
+                run["scalars"] = json.loads(g.attrs["scalars"])
+                runs[name] = run
     except OSError as e:
         raise ValueError(f"{path} is not a readable compression summary: {e}") from None
-    with f:
-        for name, g in f["runs"].items():
-            run = {k: g[k][()] for k in COMPRESSION_CURVES}
-            run["snapshots"] = {k: v[()] for k, v in g["snapshots"].items()}
-            if "path_stats" in g:
-                run["path_stats"] = {k: v[()] for k, v in g["path_stats"].items()}
-            run["inputs"] = json.loads(g.attrs["inputs"])
-            run["scalars"] = json.loads(g.attrs["scalars"])
-            runs[name] = run
     return runs

@@ -56,7 +56,8 @@ def run_row(path: str) -> tuple:
                steps=int(facts["steps"]), dt_s=float(facts["dt"]), wall_s=float(facts["wall_time_s"]))
     plastic = not (row["elastic"] or row["plane"])
     row["I_V_theory_mm3"] = inputs["theory_volume"] * 1e9 if plastic else float("nan")
-    row["deviation_percent"] = (iv * 1e9 / row["I_V_theory_mm3"] - 1) * 100 if plastic else float("nan")
+    # no plastic volume at all is no deviation to quote (NaN), not -100 %
+    row["deviation_percent"] = (iv * 1e9 / row["I_V_theory_mm3"] - 1) * 100 if plastic and iv > 0 else float("nan")
     return row, dict(displacement=disp[keep], force=force[keep]), run["versions"]
 
 

@@ -66,6 +66,13 @@ def read_measurements_csv(path: str) -> list:
         Missing columns, non-numeric or non-finite numbers, load <= 0, negative
         depth/diameter, non-integer repetition, or no rows.
     """
+    try:
+        return _read(path)
+    except UnicodeDecodeError:
+        raise ValueError(f"{path}: not a text (UTF-8) CSV file") from None
+
+
+def _read(path):
     with open(path, newline="", encoding="utf-8") as f:
         reader = csv.DictReader(line for line in f if not line.lstrip().startswith("#"))
         names = [n.strip() for n in (reader.fieldnames or [])]

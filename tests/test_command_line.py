@@ -1,0 +1,267 @@
+"""The commands as a new user meets them: unit mistakes, one-line errors, interruptions,
+overwrite refusal, any python3, summaries that leave data/ alone, --help defaults.
+
+Every command is run as the README documents it (``scripts/NAME.py``, a subprocess) and
+judged by its exit status and what it prints.
+"""
+import glob
+import hashlib
+import os
+import re
+import shutil
+import signal
+import subprocess
+import time
+
+import h5py
+import numpy as np
+import pytest
+
+from conftest import PREFIX, ROOT
+from surfindent.io.hdf5 import write_results
+from surfindent.models.grid import MAX_SPHERES, GridSpec
+
+SCRIPTS = os.path.join(ROOT, "scripts")
+DEBIAN_PYTHON = "/usr/bin/python3"
+
+
+def script(name, *args, timeout=600, env=None, python=None):
+    """Run ``scripts/<name>.py`` with the built plugin; the CompletedProcess."""
+    full_env = dict(os.environ, YADE_PREFIX=PREFIX, **(env or {}))
+    cmd = ([python] if python else []) + [os.path.join(SCRIPTS, name + ".py"), *map(str, args)]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=full_env,
+                          stdin=subprocess.DEVNULL)
+
+
+def assert_one_line_error(p, *words):
+    """Exit status 2, one line on stderr naming the words, no traceback."""
+    assert p.returncode == 2, p.stdout + p.stderr
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1, p.stderr
+    assert "Traceback" not in p.stderr and "error:" in lines[0]
+    for w in words:
+        assert w in lines[0], (w, lines[0])
+
+
+# 1. unit and size mistakes -------------------------------------------------------------
+
+@pytest.mark.parametrize("name, args, unit", [
+    ("impact", ["--hardness", "1.7e9"], "GPa"),
+    ("impact", ["--rs", "250e-6"], "mm"),
+    ("impact", ["--radius", "0.01e-3"], "mm"),
+    ("compression", ["--hardness", "3e9"], "GPa"),
+    ("compression", ["--path", "220"], "mm"),
+    ("crushing", ["--pressure", "900e6"], "MPa"),
+    ("calibration", ["run", "--hardness", "2e9"], "GPa"),
+    ("calibration", ["fit", "--measurements", "x.csv", "--min-load", "-5"], "N"),
+])
+def test_a_value_in_the_wrong_unit_stops_before_any_work_naming_the_unit(tmp_path, name, args, unit):
+    out = tmp_path / "x.h5"
+    start = time.time()
+    p = script(name, *args, "--out", out) if name != "calibration" else script(name, *args)
+    assert_one_line_error(p, "plausible range", *([unit] if unit else []))
+    assert not out.exists()
+    assert time.time() - start < 30, "refused before any simulation"
+
+
+def test_option_abbreviations_are_refused():
+    p = script("impact", "--hardnes", "2")
+    assert_one_line_error(p, "--hardnes")
+
+
+def test_a_grid_of_millions_of_spheres_is_refused_with_its_count_and_memory_before_allocating():
+    # rs in m where mm are asked, at the smallest rs the range allows, would be 4.8e7 spheres
+    p = script("impact", "--rs", "0.005", "--ov", "10")
+    assert_one_line_error(p, "spheres", "GiB", f"{MAX_SPHERES:,}")
+    start = time.time()
+    with pytest.raises(ValueError, match="would hold about"):
+        GridSpec(rs=1e-7, ov=1.0, L=1.0, W=1.0)      # 4.6e13 spheres: no array is made
+    assert time.time() - start < 1.0
+    GridSpec(rs=0.05e-3, ov=3.0, L=1e-2, W=1e-2)      # the paper's finest grid is accepted
+
+
+@pytest.mark.yade
+def test_no_percentage_of_zero_is_printed_when_nothing_yields(tmp_path):
+    p = script("impact", "--hardness", "100", "--velocity", "0.5", "--quiet", "--out", tmp_path / "x.h5")
+    assert p.returncode == 0, p.stderr
+    assert "-100" not in p.stdout and "no grid sphere yielded" in p.stdout
+
+
+# 2. one-line errors ----------------------------------------------------------------------
+
+def test_missing_corrupt_or_foreign_sample_is_a_one_line_error(tmp_path):
+    out = tmp_path / "out.h5"
+    assert_one_line_error(script("compression", "--sample", tmp_path / "nope.h5", "--out", out), "does not exist")
+    corrupt = tmp_path / "corrupt.h5"
+    corrupt.write_bytes(np.random.default_rng(1).bytes(4000))
+    assert_one_line_error(script("compression", "--sample", corrupt, "--out", out), "not a complete file")
+    foreign = tmp_path / "foreign.h5"
+    write_results(str(foreign), {"force": np.zeros(3)}, inputs={"velocity": 1.0})
+    assert_one_line_error(script("compression", "--sample", foreign, "--out", out), "not a sample file")
+    assert not out.exists()
+
+
+def test_bad_measurement_files_are_one_line_errors(tmp_path):
+    cases = {"missing.csv": None, "empty.csv": "", "columns.csv": "load_N,depth_mm\n100,0.1\n",
+             "binary.csv": np.random.default_rng(2).bytes(300)}
+    expect = {"missing.csv": "does not exist", "empty.csv": "missing column", "columns.csv": "diameter_mm",
+              "binary.csv": "not a text"}
+    for name, content in cases.items():
+        path = tmp_path / name
+        if isinstance(content, bytes):
+            path.write_bytes(content)
+        elif content is not None:
+            path.write_text(content)
+        assert_one_line_error(script("calibration", "fit", "--measurements", path), expect[name])
+
+
+def test_depths_in_micrometres_get_a_message_about_units(tmp_path):
+    src = os.path.join(ROOT, "data", "results", "calibration", "synthetic_measurements.csv")
+    lines = open(src).read().splitlines()
+    header = [i for i, line in enumerate(lines) if line.startswith("load_N")][0]
+    cols = lines[header].split(",")
+    rows = []
+    for line in lines[header + 1:]:
+        v = line.split(",")
+        for c in ("depth_mm", "diameter_mm"):
+            v[cols.index(c)] = f"{float(v[cols.index(c)]) * 1000:g}"
+        rows.append(",".join(v))
+    path = tmp_path / "um.csv"
+    path.write_text("\n".join(lines[:header + 1] + rows) + "\n")
+    assert_one_line_error(script("calibration", "fit", "--measurements", path), "µm")
+
+
+def test_an_output_that_cannot_be_written_is_refused_before_the_run(tmp_path):
+    blocker = tmp_path / "a_file"
+    blocker.write_text("")
+    for name, extra in (("impact", []), ("compression", ["--preset", "small"]), ("crushing", ["--preset", "small"])):
+        p = script(name, *extra, "--out", blocker / "x.h5")
+        assert_one_line_error(p, "cannot be written")
+        assert "step" not in p.stdout
+
+
+# 3. interruptions and overwriting ---------------------------------------------------------
+
+def test_an_existing_output_is_not_replaced_without_force(tmp_path):
+    out = tmp_path / "impact.h5"
+    out.write_text("precious")
+    assert_one_line_error(script("impact", "--out", out), "exists", "--force")
+    assert out.read_text() == "precious"
+    assert_one_line_error(script("calibration", "synthetic", "--out", out), "--force")
+
+
+@pytest.mark.yade
+def test_ctrl_c_says_where_and_the_same_command_resumes_and_others_mention_the_checkpoint(tmp_path):
+    out = tmp_path / "run.h5"
+    cmd = [os.path.join(SCRIPTS, "compression.py"), "--preset", "small", "--mode", "plastic",
+           "--checkpoint-every", "300", "--out", str(out)]
+    env = dict(os.environ, YADE_PREFIX=PREFIX)
+    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    pointer = tmp_path / "run.ckpt" / "latest.json"
+    deadline = time.time() + 300
+    while not pointer.exists() and time.time() < deadline and proc.poll() is None:
+        time.sleep(0.5)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err
+    assert re.search(r"interrupted at step \d+; run the same command to resume", err), err
+    assert pointer.exists() and not out.exists()
+
+    other = script("impact", "--velocity", "5", "--quiet", "--out", tmp_path / "impact.h5")
+    assert other.returncode == 0, other.stderr
+    assert f"{tmp_path / 'run.ckpt'} holds a run stopped at step" in other.stderr
+
+    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    first = proc.stdout.readline()
+    proc.send_signal(signal.SIGINT)
+    proc.communicate(timeout=120)
+    assert re.match(r"resuming from the checkpoint at step \d+ in ", first), first
+
+
+def test_help_shows_every_default():
+    missing = []
+    commands = [(os.path.basename(p)[:-3], []) for p in sorted(glob.glob(os.path.join(SCRIPTS, "[a-z]*.py")))]
+    commands += [("calibration", [c]) for c in ("run", "fit", "synthetic", "plot")]
+    for name, sub in commands:
+        p = script(name, *sub, "--help")
+        if name == "calibration" and not sub:
+            continue                         # its options are the subcommands'
+
+        assert p.returncode == 0, (name, p.stderr)
+        assert p.stdout.startswith(f"usage: {name}.py"), p.stdout[:80]
+        options = re.split(r"\n(?=  -)", p.stdout.split("options:", 1)[1])
+        for entry in options:
+            first = entry.strip().split("  ")[0]
+            takes_value = re.match(r"-[-\w]+(, --[-\w]+)? (\S+)", first)
+            text = " ".join(entry.split())
+            if takes_value and "default" not in text and "required" not in text:
+                missing.append(f"{name} {' '.join(sub)}: {first}")
+    assert not missing, "\n".join(missing)
+
+
+# 4. one Python --------------------------------------------------------------------------
+
+def _other_pythons():
+    """python3 interpreters on PATH that are not Debian's (pyenv, conda, ...)."""
+    found = []
+    for folder in os.environ.get("PATH", "").split(os.pathsep):
+        exe = os.path.join(folder, "python3")
+        if os.access(exe, os.X_OK) and os.path.realpath(exe) != os.path.realpath(DEBIAN_PYTHON):
+            found.append(exe)
+    return found
+
+
+def test_the_scripts_work_whatever_python3_starts_them(tmp_path):
+    # a copy of Debian's interpreter elsewhere stands for any other Python; pyenv or conda
+    # interpreters on PATH (as on the project's machines) are tried too
+    copy = tmp_path / "bin" / "python3"
+    copy.parent.mkdir()
+    shutil.copy(os.path.realpath(DEBIAN_PYTHON), copy)
+    for python in [str(copy)] + _other_pythons():
+        out = tmp_path / os.path.basename(os.path.dirname(python))
+        p = script("grids", "--out-dir", out, python=python, env={"PYTHONNOUSERSITE": "1"})
+        assert p.returncode == 0, (python, p.stderr)
+        assert (out / "grids.csv").exists() and (out / "grids_fig4.png").exists()
+
+
+# 5. quiet runs ---------------------------------------------------------------------------
+
+@pytest.mark.yade
+def test_a_run_shows_no_yade_banner_and_opens_no_server(tmp_path):
+    p = script("impact", "--velocity", "5", "--quiet", "--out", tmp_path / "x.h5")
+    assert p.returncode == 0, p.stderr
+    for noise in ("Using python version", "TCP python prompt", "XMLRPC", "auth cookie", "Welcome to Yade"):
+        assert noise not in p.stdout + p.stderr
+
+
+# 6. summaries leave data/ alone ------------------------------------------------------------
+
+def _tree_hash(folder):
+    h = hashlib.sha256()
+    for path in sorted(glob.glob(os.path.join(folder, "**", "*"), recursive=True)):
+        if os.path.isfile(path):
+            h.update(path.encode())
+            with open(path, "rb") as f:
+                h.update(f.read())
+    return h.hexdigest()
+
+
+@pytest.mark.yade
+def test_summaries_and_figures_write_under_out_not_into_the_committed_results(tmp_path):
+    runs = tmp_path / "runs"
+    p = script("impact", "--velocity", "10", "--quiet", "--out", runs / "fig6a" / "rs0.25_ov2_V10.h5")
+    assert p.returncode == 0, p.stderr
+    results = os.path.join(ROOT, "data", "results")
+    before = _tree_hash(results)
+    env = {"SURFINDENT_OUT": str(tmp_path / "out")}
+    assert script("impact_figures", "summarize", "--runs-dir", runs, env=env).returncode == 0
+    assert (tmp_path / "out" / "impact" / "impact_summary.h5").exists()
+    with h5py.File(tmp_path / "out" / "impact" / "impact_summary.h5", "r") as f:
+        assert len(f["name"]) == 1, "only the given folder's run"
+    figure = script("impact_figures", "fig6a", env=env)
+    assert figure.returncode == 0, figure.stderr
+    assert (tmp_path / "out" / "impact" / "fig6a.png").exists()
+    assert script("compression_figures", "fig9", env=env).returncode == 0   # from the committed summary
+    assert (tmp_path / "out" / "compression" / "fig9_small.png").exists()
+    assert _tree_hash(results) == before
