@@ -63,7 +63,8 @@ def parse(argv: list) -> argparse.Namespace:
     y.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
     options.add_output(y, os.path.join(NEW, "synthetic_measurements.csv"), "CSV output")
     p = sub.add_parser("plot", help="draw Fig. 13", allow_abbrev=False)
-    p.add_argument("--measurements", help="CSV of measurements to add (default none)")
+    p.add_argument("--measurements", help="CSV of measurements to add, with the fit of H (default none)")
+    options.add_quantity(p, "min-load", 2000.0)
     p.add_argument("--simulated", default=COMMITTED_H5,
                    help="HDF5 of 'run' (default the committed one, data/results/calibration/calibration.h5)")
     p.add_argument("--out", default=os.path.join(NEW, "fig13.png"),
@@ -128,6 +129,32 @@ def _simulated(path):
         options.die(f"{e} (made by 'calibration.py run')")
 
 
+def fits(sim: dict, meas: list, min_load: float) -> dict:
+    """H fitted to the measured depths and to the measured diameters.
+
+    Parameters
+    ----------
+    sim : dict
+        From :func:`surfindent.io.readers.read_calibration`.
+    meas : list of Measurement
+    min_load : float
+        Indents at loads below are left out [N].
+
+    Returns
+    -------
+    dict
+        "depth", "diameter" -> :class:`surfindent.analysis.hardness_fit.FitResult`.
+    """
+    from ..analysis import hardness_fit
+    loads = np.array([m.load for m in meas])
+    out = {}
+    for what in ("depth", "diameter"):
+        values = np.array([getattr(m, what) for m in meas])
+        curves = {h: (c["load"], c[what]) for h, c in sim.items()}
+        out[what] = hardness_fit.fit_hardness(loads, values, curves, min_load=min_load)
+    return out
+
+
 def fit(args: argparse.Namespace) -> None:
     """``fit``: H from the depths and from the diameters, with 95 % intervals.
 
@@ -136,14 +163,10 @@ def fit(args: argparse.Namespace) -> None:
     args : argparse.Namespace
         From :func:`parse`.
     """
-    from ..analysis import hardness_fit, profilometry
+    from ..analysis import profilometry
     sim = _simulated(args.simulated)
     meas = profilometry.read_measurements_csv(args.measurements)
-    loads = np.array([m.load for m in meas])
-    for what in ("depth", "diameter"):
-        values = np.array([getattr(m, what) for m in meas])
-        curves = {h: (c["load"], c[what]) for h, c in sim.items()}
-        res = hardness_fit.fit_hardness(loads, values, curves, min_load=args.min_load)
+    for what, res in fits(sim, meas, args.min_load).items():
         print(f"H from {what}: {res.hardness / 1e9:.3f} GPa, 95 % interval "
               f"[{res.ci_low / 1e9:.3f}, {res.ci_high / 1e9:.3f}] GPa ({res.n_points} points at >= "
               f"{args.min_load:g} N, residual RMS {res.residual_rms * 1e3:.4f} mm)")
@@ -178,7 +201,7 @@ def plot(args: argparse.Namespace) -> None:
     from ..reports.calibration_figures import fig13
     sim = _simulated(args.simulated)
     meas = profilometry.read_measurements_csv(args.measurements) if args.measurements else None
-    fig13(sim, meas, calibration.BALL_RADIUS, args.out)
+    fig13(sim, meas, calibration.BALL_RADIUS, args.out, fits(sim, meas, args.min_load) if meas else None)
     print(f"figure: {args.out}")
 
 

@@ -7,9 +7,12 @@ from matplotlib import colormaps
 from matplotlib.figure import Figure
 
 from ..models.theory import ideal_plastic_depth
+from . import style
+
+style.use()
 
 
-def fig13(simulated: dict, measurements, ball_radius: float, path: str) -> None:
+def fig13(simulated: dict, measurements, ball_radius: float, path: str, fits: dict = None) -> None:
     """Paper Fig. 13: indent depth and diameter against load, one line per H (simulated
     grid), the ideal-plastic estimate h = F/(2 pi R H), d = 2 sqrt(2 R h) dashed, and the
     measurements if given (labelled by their source; synthetic data is said to be so).
@@ -23,8 +26,11 @@ def fig13(simulated: dict, measurements, ball_radius: float, path: str) -> None:
         [m].
     path : str
         PNG file.
+    fits : dict, optional
+        "depth" and "diameter" -> the fit of H to the measurements
+        (:class:`surfindent.analysis.hardness_fit.FitResult`), written on its panel.
     """
-    fig = Figure(figsize=(12, 4.6))
+    fig = Figure(figsize=(13, 6.4))
     ax_d, ax_w = fig.subplots(1, 2)
     cmap = colormaps["viridis"]
     hs = sorted(simulated)
@@ -32,27 +38,34 @@ def fig13(simulated: dict, measurements, ball_radius: float, path: str) -> None:
         c = simulated[h]
         color = cmap(k / max(1, len(hs) - 1))
         label = f"grid, H = {h / 1e9:g} GPa"
-        ax_d.plot(c["load"], c["depth"] * 1e3, "o-", color=color, ms=4, label=label)
-        ax_w.plot(c["load"], c["diameter"] * 1e3, "o-", color=color, ms=4, label=label)
+        ax_d.plot(c["load"] / 1e3, c["depth"] * 1e3, "o-", color=color, ms=4, label=label)
+        ax_w.plot(c["load"] / 1e3, c["diameter"] * 1e3, "o-", color=color, ms=4, label=label)
         f = np.linspace(0, max(c["load"]), 100)
         hid = np.array([ideal_plastic_depth(x, ball_radius, h) for x in f])
-        ax_d.plot(f, hid * 1e3, "--", color=color, lw=0.8)
-        ax_w.plot(f, 2 * np.sqrt(2 * ball_radius * hid) * 1e3, "--", color=color, lw=0.8)
+        ax_d.plot(f / 1e3, hid * 1e3, "--", color=color, lw=0.8)
+        ax_w.plot(f / 1e3, 2 * np.sqrt(2 * ball_radius * hid) * 1e3, "--", color=color, lw=0.8)
     ax_d.plot([], [], "k--", lw=0.8, label="ideal plastic, F/(2πRH)")
     if measurements:
         sources = sorted({m.source or "measured" for m in measurements})
         for src in sources:
             sel = [m for m in measurements if (m.source or "measured") == src]
-            label = f"{src} (synthetic example, not measured)" if "synthetic" in src.lower() else src
+            label = "synthetic example (not measured)" if "synthetic" in src.lower() else src
             for ax, key in ((ax_d, "depth"), (ax_w, "diameter")):
-                ax.plot([m.load for m in sel], [getattr(m, key) * 1e3 for m in sel], "ks", mfc="none", ms=6,
+                ax.plot([m.load / 1e3 for m in sel], [getattr(m, key) * 1e3 for m in sel], "ks", mfc="none", ms=6,
                         label=label)
+    for ax, key in ((ax_d, "depth"), (ax_w, "diameter")):
+        res = (fits or {}).get(key)
+        if res is not None:
+            ax.text(0.03, 0.97, f"fit to the {key}s: H = {res.hardness / 1e9:.2f} GPa\n95 % interval "
+                    f"[{res.ci_low / 1e9:.2f}, {res.ci_high / 1e9:.2f}] GPa\n({res.n_points} indents)",
+                    transform=ax.transAxes, ha="left", va="top", bbox=dict(fc="white", ec="0.7"))
     ax_d.set_ylabel("maximal depth [mm]")
     ax_w.set_ylabel("indent diameter [mm]")
     for ax in (ax_d, ax_w):
-        ax.set_xlabel("normal load [N]")
+        ax.set_xlabel("normal load [kN]")
         ax.grid(alpha=0.3)
-    ax_d.legend(fontsize=8)
+    handles, labels = ax_d.get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=4, fontsize="small")
     fig.suptitle(f"Spherical indentation, ball {2 * ball_radius * 1e3:.2f} mm: simulated grid vs ideal plasticity")
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    fig.tight_layout(rect=(0, 0.14, 1, 1))
+    style.save(fig, path, layout=False)

@@ -7,8 +7,12 @@ of runs. Runs are dicts as :func:`surfindent.io.readers.read_run` and
 """
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.patches import Rectangle
 
 from ..io.readers import read_run
+from . import style
+
+style.use()
 
 
 def label(run: dict) -> str:
@@ -29,17 +33,37 @@ def label(run: dict) -> str:
     return f"rs {inp['rs'] * 1e3:g} mm, ov {inp['ov']:g}"
 
 
+def moving_points(inertial_number) -> np.ndarray:
+    """Mask of the records where the plane moves: all but a trailing record with I = 0.
+
+    The last record is taken after the plane has stopped at the end of the path; its
+    inertial number 0 is the stop, not the loading, and would show as a drop to zero.
+
+    Parameters
+    ----------
+    inertial_number : numpy.ndarray
+
+    Returns
+    -------
+    numpy.ndarray of bool
+    """
+    keep = np.ones(len(inertial_number), dtype=bool)
+    if len(keep) > 1 and inertial_number[-1] == 0 and inertial_number[-2] != 0:
+        keep[-1] = False
+    return keep
+
+
 def _contacts_bars(ax, hist, title):
     k = np.arange(len(hist))
     ax.bar(k[1:], hist[1:], color="tab:blue")
     ax.set_xlabel("grain contacts per surface sphere")
     ax.set_ylabel("surface spheres")
-    ax.set_title(title, fontsize=9)
+    ax.set_title(title, fontsize="medium")
     ax.set_xlim(0.3, max(2, int(np.max(np.nonzero(hist)[0], initial=1))) + 0.7)
 
 
-ELEVATION_LABEL = "normal elevation [deg] (0-90, 90 = vertical)"
-PROJECTED_LABEL = "normal angle in the x-z plane [deg] (0-180, 90 = vertical)"
+ELEVATION_LABEL = "normal elevation [deg], 90 = vertical"
+PROJECTED_LABEL = "normal angle in x-z plane [deg], 90 = vert."
 
 
 def _angle_bars(ax, hist, edges, title, xlabel=ELEVATION_LABEL):
@@ -48,7 +72,7 @@ def _angle_bars(ax, hist, edges, title, xlabel=ELEVATION_LABEL):
     ax.bar(centres, np.asarray(hist) / total, width=np.diff(edges) * 0.9, color="tab:green")
     ax.set_xlabel(xlabel)
     ax.set_ylabel("share of contacts")
-    ax.set_title(title, fontsize=9)
+    ax.set_title(title, fontsize="medium")
 
 
 def _not_recorded(ax, what):
@@ -71,31 +95,33 @@ def compression_run(h5_path: str, png_path: str) -> None:
     fig = Figure(figsize=(19, 8.5))
     ax = fig.subplots(2, 4)
     path_mm = run["path"] * 1e3
-    ax[0, 0].plot(path_mm, run["force"], label="plane")
-    ax[0, 0].plot(path_mm, run["floor_force"], lw=0.8, alpha=0.7, label="surface")
+    ax[0, 0].plot(path_mm, run["force"] / 1e3, label="on the plane")
+    ax[0, 0].plot(path_mm, run["floor_force"] / 1e3, lw=0.8, alpha=0.7, label="on the surface")
     ax[0, 0].set_xlabel("loading path [mm]")
-    ax[0, 0].set_ylabel("force [N]")
+    ax[0, 0].set_ylabel("force [kN]")
     ax[0, 0].legend()
     ax[0, 1].plot(path_mm, run["indentation_volume"] * 1e9, label="$I_V$")
     ax[0, 1].set_xlabel("loading path [mm]")
     ax[0, 1].set_ylabel("indentation volume [mm³]")
     twin = ax[0, 1].twinx()
-    twin.plot(path_mm, run["yield_area"] * 1e6, color="tab:orange", lw=0.8)
+    twin.plot(path_mm, run["yield_area"] * 1e6, color="tab:orange", lw=0.8, label="$A_y$")
     twin.set_ylabel("yielding area $A_y$ [mm²]", color="tab:orange")
-    ax[0, 2].semilogy(path_mm, run["inertial_number"], label="inertial number")
+    ax[0, 1].legend(handles=ax[0, 1].get_lines() + twin.get_lines(), loc="upper left")
+    moving = moving_points(run["inertial_number"])
+    ax[0, 2].semilogy(path_mm[moving], run["inertial_number"][moving], label="inertial number")
     ax[0, 2].semilogy(path_mm, run["dt"] / run["dt"].max(), label="dt / max dt")
     ax[0, 2].set_xlabel("loading path [mm]")
     ax[0, 2].legend()
-    ax[0, 2].set_title("quasi-static control", fontsize=9)
+    ax[0, 2].set_title("quasi-static control", fontsize="medium")
     stats = run.get("path_stats")
     if stats and len(stats["path"]):
-        for key, style in (("grain_grain", "-"), ("grain_surface", "--")):
+        for key, dash in (("grain_grain", "-"), ("grain_surface", "--")):
             for q, colour in (("max", "tab:red"), ("p80", "tab:blue")):
-                ax[0, 3].plot(stats["path"] * 1e3, stats[f"overlap_{key}_{q}"], ls=style, color=colour,
+                ax[0, 3].plot(stats["path"] * 1e3, stats[f"overlap_{key}_{q}"], ls=dash, color=colour,
                               label=f"{key.replace('_', '-')} {q}")
         ax[0, 3].set_xlabel("loading path [mm]")
         ax[0, 3].set_ylabel("overlap / smaller radius [-]")
-        ax[0, 3].legend(fontsize=7)
+        ax[0, 3].legend(fontsize="small")
         twin = ax[0, 3].twinx()
         twin.plot(stats["path"] * 1e3, stats["solid_fraction"], color="k", lw=0.8)
         twin.set_ylabel("solid fraction [-]")
@@ -116,6 +142,10 @@ def compression_run(h5_path: str, png_path: str) -> None:
         depth = snaps["depth"][last] * 1e6
         if depth.size and run["inputs"]["mode"] == "plastic":
             sc = ax[1, 2].scatter(run["grid_x"] * 1e3, run["grid_y"] * 1e3, c=depth, s=8, cmap="viridis")
+            box = run["inputs"]["box"] * 1e3
+            ax[1, 2].add_patch(Rectangle((0, 0), box, box, fill=False, ec="tab:red", lw=1.5, label="sample box"))
+            ax[1, 2].legend(loc="upper right", fontsize="small")
+            ax[1, 2].set_title(f"plastic depth, max {depth.max():.1f} µm", fontsize="medium")
             ax[1, 2].set_aspect("equal")
             ax[1, 2].set_xlabel("x [mm]")
             ax[1, 2].set_ylabel("y [mm]")
@@ -125,12 +155,12 @@ def compression_run(h5_path: str, png_path: str) -> None:
     inp = run["inputs"]
     fig.suptitle(f"compression, {inp['sand']} sand ({inp['n_grains']} spheres), {label(run)}, {inp['mode']}"
                  + (f", H = {inp['hardness'] / 1e9:g} GPa" if inp["mode"] == "plastic" else ""))
-    fig.tight_layout()
-    fig.savefig(png_path, dpi=110)
+    style.save(fig, png_path)
 
 
 def _paper_axes(n_rs, plastic):
-    """Axes of Fig. 9/10: (curve axes, [(contacts, elevation, projected angle axes) per rs], figure).
+    """Axes of Fig. 9/10: (curve axes, [(contacts, elevation, projected angle axes) per rs], figure,
+    a free axes for the legend or None).
 
     Several rs: a row of curves, then a row each of contacts histograms, elevation
     histograms and projected-angle histograms, one column per rs. One rs (a full-scale
@@ -143,7 +173,7 @@ def _paper_axes(n_rs, plastic):
         flat = list(ax.flat)
         for a in flat[n_curves + 3:]:
             a.axis("off")
-        return flat[:n_curves], [tuple(flat[n_curves:n_curves + 3])], fig
+        return flat[:n_curves], [tuple(flat[n_curves:n_curves + 3])], fig, None
     ncol = max(3, n_rs)
     fig = Figure(figsize=(4.2 * ncol, 14.5))
     ax = fig.subplots(4, ncol)
@@ -152,7 +182,8 @@ def _paper_axes(n_rs, plastic):
     for j in range(n_rs, ncol):
         for row in (1, 2, 3):
             ax[row, j].axis("off")
-    return list(ax[0, :n_curves]), [(ax[1, j], ax[2, j], ax[3, j]) for j in range(n_rs)], fig
+    return list(ax[0, :n_curves]), [(ax[1, j], ax[2, j], ax[3, j]) for j in range(n_rs)], fig, \
+        (ax[0, n_curves] if n_curves < ncol else None)
 
 
 def paper_figure(runs: list, png_path: str, plastic: bool) -> None:
@@ -172,20 +203,23 @@ def paper_figure(runs: list, png_path: str, plastic: bool) -> None:
     grids = [r for r in runs if r["inputs"]["mode"] != "plane"]
     rs_values = sorted({float(r["inputs"]["rs"]) for r in grids})
     ov_values = sorted({float(r["inputs"]["ov"]) for r in grids})
-    top, hist_axes, fig = _paper_axes(max(1, len(rs_values)), plastic)
+    top, hist_axes, fig, legend_ax = _paper_axes(max(1, len(rs_values)), plastic)
     colours = dict(zip(ov_values, ("tab:blue", "tab:orange", "tab:green", "tab:red")))
     styles = dict(zip(rs_values, ("-", "--", "-.", ":")))
     for r in runs:
         if r["inputs"]["mode"] == "plane":
-            top[0].plot(r["path"] * 1e3, r["force"], color="k", lw=2, label="smooth plane")
+            top[0].plot(r["path"] * 1e3, r["force"] / 1e3, color="k", lw=2, label="smooth plane")
             continue
         c, s = colours[float(r["inputs"]["ov"])], styles[float(r["inputs"]["rs"])]
-        top[0].plot(r["path"] * 1e3, r["force"], color=c, ls=s, lw=1, label=label(r))
+        top[0].plot(r["path"] * 1e3, r["force"] / 1e3, color=c, ls=s, lw=1, label=label(r))
         if plastic:
             top[1].plot(r["path"] * 1e3, r["indentation_volume"] * 1e9, color=c, ls=s, lw=1)
             top[2].plot(r["path"] * 1e3, r["yield_area"] * 1e6, color=c, ls=s, lw=1)
-    top[0].set_ylabel("force [N]")
-    top[0].legend(fontsize=6, ncol=2)
+    top[0].set_ylabel("force on the plane [kN]")
+    if legend_ax is not None:
+        legend_ax.legend(*top[0].get_legend_handles_labels(), loc="center", ncol=1 if plastic else 2)
+    else:
+        top[0].legend(fontsize="small", ncol=2)
     if plastic:
         top[1].set_ylabel("indentation volume $I_V$ [mm³]")
         top[2].set_ylabel("yielding area $A_y$ [mm²]")
@@ -215,9 +249,9 @@ def paper_figure(runs: list, png_path: str, plastic: bool) -> None:
         if not any("projected_hist" in r["snapshots"] for r in grids if float(r["inputs"]["rs"]) == rs):
             _not_recorded(ax_projected, "projected angles")
         for a in (ax_contacts, ax_angle, ax_projected):
-            a.set_title(f"rs = {rs * 1e3:g} mm", fontsize=10)
+            a.set_title(f"rs = {rs * 1e3:g} mm", fontsize="medium")
             if a.get_legend_handles_labels()[0]:
-                a.legend(fontsize=7)
+                a.legend(fontsize="small")
         ax_contacts.set_xlabel("grain contacts per surface sphere")
         ax_contacts.set_ylabel("surface spheres")
         ax_contacts.set_xlim(0.3, kmax + 0.7)
@@ -227,5 +261,4 @@ def paper_figure(runs: list, png_path: str, plastic: bool) -> None:
         ax_projected.set_ylabel("share of contacts")
     fig.suptitle(("Fig. 10: plastic compression, H = 5 GPa" if plastic else "Fig. 9: elastic compression")
                  + " (histograms at the end of the loading path)")
-    fig.tight_layout()
-    fig.savefig(png_path, dpi=110)
+    style.save(fig, png_path)

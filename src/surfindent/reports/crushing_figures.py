@@ -11,6 +11,10 @@ from matplotlib.collections import PatchCollection
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
+from . import style
+
+style.use()
+
 
 def label(run: dict) -> str:
     """Legend label of a run: sand, plates, wet or dry.
@@ -62,7 +66,7 @@ def _cut(fig, ax, run):
     ax.set_aspect("equal")
     ax.set_xlabel("x [mm]")
     ax.set_ylabel("z [mm]")
-    ax.set_title("cut at y = 0: plates (grey), fragments", fontsize=9)
+    ax.set_title("cut at y = 0: plates (grey), fragments", fontsize="medium")
 
 
 def _cluster(fig, ax, run):
@@ -78,7 +82,8 @@ def _cluster(fig, ax, run):
     ax.set_xlabel("x [mm]")
     ax.set_ylabel("y [mm]")
     s = run["scalars"]
-    ax.set_title(f"fragments from above: {s['fragments']}, cluster {s['cluster_length'] * 1e3:.2f} mm", fontsize=9)
+    ax.set_title(f"fragments from above: {s['fragments']}, cluster {s['cluster_length'] * 1e3:.2f} mm",
+                 fontsize="medium")
 
 
 def _plate(fig, ax, run, name, vmax):
@@ -88,7 +93,7 @@ def _plate(fig, ax, run, name, vmax):
     ax.set_aspect("equal")
     ax.set_xlabel("x [mm]")
     ax.set_ylabel("y [mm]")
-    ax.set_title(f"{name} plate: max {g['depth'].max() * 1e6:.1f} µm", fontsize=9)
+    ax.set_title(f"{name} plate: max {g['depth'].max() * 1e6:.1f} µm", fontsize="medium")
 
 
 def fig14(runs: list, png_path: str) -> None:
@@ -106,7 +111,7 @@ def fig14(runs: list, png_path: str) -> None:
     vmax = max(max(float(r["bottom"]["depth"].max()), float(r["top"]["depth"].max())) for r in runs) * 1e6 or 1.0
     for row, run in zip(axes, runs):
         _cut(fig, row[0], run)
-        row[0].set_title(f"{label(run)}\n{row[0].get_title()}", fontsize=9)
+        row[0].set_title(f"{label(run)}\n{row[0].get_title()}", fontsize="medium")
         _cluster(fig, row[1], run)
         _plate(fig, row[2], run, "bottom", vmax)
         _plate(fig, row[3], run, "top", vmax)
@@ -118,18 +123,17 @@ def fig14(runs: list, png_path: str) -> None:
                          ls="-" if run["inputs"]["plates"] == "rigid" else "--", label=label(run))
         t = run["time"] * 1e3
         last[1].plot(t, run["n_breaks"], label=label(run))
-        last[2].plot(t, run["load_top"], label=label(run))
+        last[2].plot(t, run["load_top"] / 1e3, label=label(run))
         last[3].plot(t, run["iv_bottom"] * 1e9, label=label(run))
     last[0].set_xlabel("overlap / smaller radius [-] (solid: rigid plates)")
     last[0].set_ylabel("probability density")
     last[1].set_ylabel("breakage events")
-    last[2].set_ylabel("load on the top plate [N]")
+    last[2].set_ylabel("load on the top plate [kN]")
     last[3].set_ylabel("$I_V$ of the bottom plate [mm³]")
     for a in last[1:]:
         a.set_xlabel("time [ms]")
     for a in last:
-        a.legend(fontsize=7)
+        a.legend(fontsize="small")
         a.grid(alpha=0.3)
     fig.suptitle("Fig. 14: a sand grain crushed between two steel plates")
-    fig.tight_layout()
-    fig.savefig(png_path, dpi=100)
+    style.save(fig, png_path)

@@ -4,6 +4,9 @@ from matplotlib.figure import Figure
 
 from ..io.tables import write_csv
 from ..models import grid
+from . import style
+
+style.use()
 
 PLATE = 1e-2  # plate length and width [m]
 COLUMNS = ("convention", "rs_mm", "ov", "N", "a_s_mm2", "a_cell_mm2", "a_s_over_cell", "hd_mm", "phi_deg")
@@ -94,6 +97,6 @@ def fig4(rows: list, path: str, size: float = PLATE) -> None:
         ax.set_xticks([rs * 1e3 for rs in grid.PAPER_RS])
         ax.grid(True, which="both", alpha=0.3)
     axes[0].set_yscale("log")
-    axes[0].legend(fontsize=8)
+    axes[0].legend(fontsize="small")
     fig.suptitle(f"Surface grids on a {size * 1e3:g} mm x {size * 1e3:g} mm plate")
-    fig.savefig(path, dpi=150)
+    style.save(fig, path)

@@ -7,12 +7,17 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
+from ..models import theory
 from ..scenarios.impact import ImpactInputs
+from . import style
+
+style.use()
 
 
 def impact_run(result: dict, inputs: ImpactInputs, path: str, theory_volume: float = None) -> float:
-    """Three panels of one impact: path-force curve, I_V(t) (with eq. 10 when given), and
-    the final plastic depth of the grid spheres; saved as a PNG.
+    """Four panels of one impact, saved as a PNG: the path-force curve; I_V(t) and A_y(t)
+    with eq. 10 and the final ratio written on it; the map of final plastic depths; the
+    radial depth profile beside the indenter's surface (a cap of eq. 10's volume).
 
     Parameters
     ----------
@@ -22,29 +27,35 @@ def impact_run(result: dict, inputs: ImpactInputs, path: str, theory_volume: flo
     path : str
         PNG file.
     theory_volume : float, optional
-        Eq. 10's I_V [m³], drawn as a line.
+        Eq. 10's I_V [m³], drawn as a line and as the indenter's cap.
 
     Returns
     -------
     float
         Largest plastic depth [µm] (0 without a grid).
     """
-    fig = Figure(figsize=(15, 4.5))
-    ax = fig.subplots(1, 3)
-    ax[0].plot(result["displacement"] * 1e3, result["force"], lw=1.2)
+    fig = Figure(figsize=(13, 10))
+    ax = fig.subplots(2, 2).ravel()
+    ax[0].plot(result["displacement"] * 1e3, result["force"] / 1e3, label="grid" if not inputs.plane else "plane")
     ax[0].set_xlabel("indenter displacement [mm]")
-    ax[0].set_ylabel("contact force [N]")
+    ax[0].set_ylabel("contact force [kN]")
     ax[0].set_title("path-force curve")
+    ax[0].legend(loc="upper left")
     t_us = result["time"] * 1e6
-    ax[1].plot(t_us, result["indentation_volume"] * 1e9, label="grid: $I_V(t)$")
+    iv = result["indentation_volume"] * 1e9
+    ax[1].plot(t_us, iv, label="$I_V(t)$")
     if theory_volume is not None:
-        ax[1].axhline(theory_volume * 1e9, color="k", ls="--", label=r"eq. 10: $mV^2/2H$")
+        ax[1].axhline(theory_volume * 1e9, color="k", ls="--", zorder=3, label=r"eq. 10: $mV^2/2H$")
+        ax[1].set_ylim(0, 1.4 * max(theory_volume * 1e9, iv.max()))   # room for the legend above the line
+        ratio = iv[-1] / (theory_volume * 1e9)
+        ax[1].text(0.97, 0.05, f"final $I_V$ = {iv[-1]:.4g} mm³\n= {ratio:.3f} × eq. 10", transform=ax[1].transAxes,
+                   ha="right", va="bottom", bbox=dict(fc="white", ec="0.7"))
     ax[1].set_xlabel("time [µs]")
     ax[1].set_ylabel("indentation volume [mm³]")
-    ax[1].legend(loc="lower right")
-    ax2 = ax[1].twinx()
-    ax2.plot(t_us, result["yield_area"] * 1e6, color="tab:orange", lw=0.8, alpha=0.7)
-    ax2.set_ylabel("yielding area $A_y$ [mm²]", color="tab:orange")
+    twin = ax[1].twinx()
+    twin.plot(t_us, result["yield_area"] * 1e6, color="tab:orange", lw=0.8, alpha=0.8, label="$A_y(t)$")
+    twin.set_ylabel("yielding area $A_y$ [mm²]", color="tab:orange")
+    ax[1].legend(handles=ax[1].get_lines() + twin.get_lines(), loc="upper left")
     depth_um = result["final_depth"] * 1e6
     if len(depth_um):
         sc = ax[2].scatter(result["x"] * 1e3, result["y"] * 1e3, c=depth_um, s=6, cmap="viridis")
@@ -53,8 +64,22 @@ def impact_run(result: dict, inputs: ImpactInputs, path: str, theory_volume: flo
         ax[2].set_ylabel("y [mm]")
         ax[2].set_title(f"plastic depth, max {depth_um.max():.1f} µm")
         fig.colorbar(sc, ax=ax[2], label="plastic depth [µm]")
+        r_mm = np.hypot(result["x"], result["y"]) * 1e3
+        ax[3].plot(r_mm, -depth_um, ".", ms=3, label="grid spheres")
+        if theory_volume is not None:
+            radius = inputs.indenter_radius
+            h = theory.cap_depth(theory_volume, radius)
+            r = np.linspace(0, np.sqrt(2 * radius * h), 200)
+            ax[3].plot(r * 1e3, -(h - (radius - np.sqrt(radius**2 - r**2))) * 1e6, "k--",
+                       label="indenter surface, cap of eq. 10's $I_V$")
+        ax[3].axhline(0, color="0.5", lw=0.8, zorder=0)
+        ax[3].set_xlabel("distance from the impact axis [mm]")
+        ax[3].set_ylabel("surface height [µm] (plastic depth, negative)")
+        ax[3].set_title("radial depth profile")
+        ax[3].legend(loc="lower right")
     else:
-        ax[2].axis("off")
+        for a in ax[2:]:
+            a.axis("off")
         ax[2].text(0.5, 0.5, "smooth plane: no grid", ha="center", va="center")
     if inputs.plane:
         target = "a smooth plane (Hertz)"
@@ -62,9 +87,8 @@ def impact_run(result: dict, inputs: ImpactInputs, path: str, theory_volume: flo
         mode = f"H = {inputs.hardness / 1e9:g} GPa" if inputs.plastic else "rigid (elastic)"
         target = f"a grid rs = {inputs.rs * 1e3:g} mm, ov = {inputs.ov:g}, {mode}"
     fig.suptitle(f"Impact of a steel sphere R = {inputs.indenter_radius * 1e3:g} mm at V = {inputs.velocity:g} m/s"
-                 f" on {target}")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
+                 f"\non {target}")
+    style.save(fig, path)
     return float(np.max(depth_um)) if len(depth_um) else 0.0
 
 
@@ -117,11 +141,10 @@ def fig5(rows: list, curves: dict, rs_values, ov_values, path: str) -> None:
     axes[1, 0].set_ylabel("contact force [kN] (log)")
     handles = [Line2D([], [], color=OV_COLORS.get(ov), label=f"rigid grid, ov = {ov:g}") for ov in ov_values]
     handles.append(Line2D([], [], color="k", ls="--", label="smooth plane (Hertz)"))
-    axes[0, 0].legend(handles=handles, fontsize=8, loc="upper left")
+    axes[0, 0].legend(handles=handles, fontsize="small", loc="upper left")
     v = plane[0]["velocity"] if plane else float("nan")
     fig.suptitle(f"Elastic impact at V = {v:g} m/s of a steel sphere R = 10 mm: rigid grids vs smooth plane")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    style.save(fig, path)
 
 
 def fig6(rows: list, sweep: str, x_key: str, rs_values, ov_values, path: str) -> None:
@@ -169,12 +192,14 @@ def fig6(rows: list, sweep: str, x_key: str, rs_values, ov_values, path: str) ->
         ax.plot(grid_x, th, "k--", lw=1.5, label=r"eq. 10: $mV^2/2H$")
     ax.set_ylabel("final indentation volume $I_V$ [mm³]")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, ncol=2)
-    ax2.axhline(1, color="k", ls="--", lw=1)
-    ax2.axvline(20, color="grey", ls=":", lw=1)
+    ax.legend(fontsize="small", ncol=2)
+    ax2.axhline(1, color="k", ls="--", lw=1, zorder=3, label="eq. 10")
+    ax2.axvline(20, color="grey", ls=":", lw=1, label="20 mm³")
+    lo, hi = ax2.get_ylim()
+    ax2.set_ylim(min(lo, 0.95), max(hi, 1.05))   # the reference line never lies on the frame
+    ax2.legend(loc="lower right", fontsize="small")
     ax2.set_xlabel("eq. 10 volume [mm³]")
     ax2.set_ylabel("$I_V$ / eq. 10")
     ax2.grid(alpha=0.3)
     fig.suptitle(f"Plastic impact of a steel sphere R = 10 mm on the 12 grids, {title if len(xs) else ''}")
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    style.save(fig, path)
