@@ -123,9 +123,9 @@ demo() {
   build
   say "demo: steel sphere R = 10 mm at 20 m/s on the grid rs = 0.25 mm, ov = 2, H = 1.7 GPa"
   mkdir -p "$ROOT/out"
-  YADE_PREFIX=$PREFIX yade -n -x "$ROOT/scripts/impact.py" --out "$ROOT/out/impact.h5" --plot "$ROOT/out/impact.png" 2>&1 \
-    | grep -vE "^(Welcome to Yade|Using python version|TCP python prompt|XMLRPC info provider|Running script)"
-  [ "${PIPESTATUS[0]}" = 0 ] || die "the demo failed"
+  # the demo's own files are replaced on every run (--force); no YADE launcher, so no banner and no servers
+  YADE_PREFIX=$PREFIX "$ROOT/scripts/impact.py" --out "$ROOT/out/impact.h5" --plot "$ROOT/out/impact.png" --force \
+    || die "the demo failed"
 }
 
 tests() {
