@@ -3,8 +3,10 @@ import math
 import os
 import subprocess
 
+import h5py
 import numpy as np
 import pytest
+from file_checks import assert_self_described
 
 from surfindent.models import theory
 from surfindent.scenarios import calibration
@@ -94,6 +96,18 @@ def test_script_refuses_bad_loads_before_simulating():
     p = subprocess.run(["yade", "-n", "-x", os.path.join(ROOT, "scripts", "calibration.py"), "run", "--loads",
                         "1000", "500", "--out", "/nonexistent/x.h5"], capture_output=True, text=True, timeout=120)
     assert p.returncode == 2 and "increasing" in p.stderr
+
+
+def test_run_file_holds_curves_and_grid_with_units(tmp_path):
+    out = tmp_path / "cal.h5"
+    p = subprocess.run([os.path.join(ROOT, "scripts", "calibration.py"), "run", "--hardness", "2.5", "--loads", "200",
+                        "1000", "--out", str(out)], capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr
+    assert_self_described(str(out))
+    with h5py.File(out, "r") as f:
+        assert list(f["H2.5/load"][()]) == [200.0, 1000.0] and f["H2.5/depth"].attrs["units"] == "m"
+        assert f["H2.5/grid/depth"][()].max() == pytest.approx(f["H2.5/depth"][-1], rel=0.5)
+    assert (tmp_path / "cal.csv").exists()
 
 
 def test_fit_recovers_the_hardness_of_data_simulated_with_it(runs):

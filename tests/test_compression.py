@@ -14,6 +14,7 @@ import time
 import h5py
 import numpy as np
 import pytest
+from file_checks import assert_self_described
 
 from surfindent import samples as sample
 from surfindent.models import granular
@@ -173,7 +174,8 @@ def test_killed_run_resumes_to_the_same_curves(tmp_path, whole_run_file):
     proc.wait()
     assert not os.path.exists(out)
     done = subprocess.run(_script(out, ckpt), check=True, env=env, capture_output=True, text=True)
-    assert "resumed from the checkpoint at step" in done.stdout
+    assert "resuming from the checkpoint at step" in done.stdout
+    assert_self_described(whole)
     with h5py.File(whole, "r") as a, h5py.File(out, "r") as b:
         assert b.attrs["resumed_from_iteration"] >= 2000
         for name in ("path", "force", "indentation_volume", "yield_area", "iteration"):

@@ -10,6 +10,7 @@ import time
 import h5py
 import numpy as np
 import pytest
+from file_checks import assert_self_described
 
 from surfindent.models import breakage
 from surfindent.scenarios import crushing
@@ -174,7 +175,8 @@ def test_a_killed_run_resumes_to_the_same_result(tmp_path):
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
     done = subprocess.run(_script(out, ckpt), check=True, capture_output=True, text=True)
-    assert "resumed from the checkpoint at step" in done.stdout
+    assert "resuming from the checkpoint at step" in done.stdout
+    assert_self_described(whole)
     with h5py.File(whole, "r") as a, h5py.File(out, "r") as b:
         for name in ("gap", "load_top", "iv_bottom", "n_fragments", "iteration"):
             np.testing.assert_array_equal(a[name][()], b[name][()], err_msg=name)

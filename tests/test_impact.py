@@ -8,6 +8,7 @@ import os
 import h5py
 import numpy as np
 import pytest
+from file_checks import assert_self_described
 
 from surfindent.models import theory
 from surfindent.scenarios import impact
@@ -130,12 +131,16 @@ def test_impact_script_writes_a_complete_hdf5_with_inputs_and_versions(tmp_path)
     assert p.returncode == 0, p.stdout + p.stderr
     with h5py.File(out, "r") as f:
         assert f.attrs["surfindent_complete"]
-        for name in ("displacement", "force", "indentation_volume", "yield_area", "x", "y", "final_depth"):
+        for name in ("displacement", "force", "indentation_volume", "yield_area", "grid/x", "grid/y", "grid/depth"):
             assert len(f[name]) > 0
         assert f["inputs"].attrs["velocity"] == 10.0 and f["inputs"].attrs["hardness"] == 1.7e9
         assert f["versions"].attrs["yade"] and f["versions"].attrs["surfindent"]
-        assert f["indentation_volume"][-1] == pytest.approx(f["final_depth"][()].sum() * f.attrs["area_per_sphere"],
+        assert f["indentation_volume"][-1] == pytest.approx(f["grid/depth"][()].sum() * f.attrs["area_per_sphere"],
                                                             rel=1e-9)
+        assert f["grid/depth"].attrs["units"] == "m" and f["force"].attrs["units"] == "N"
+        assert f["input_units"].attrs["hardness"] == "Pa" and f["input_units"].attrs["velocity"] == "m/s"
+        assert "--velocity 10" in f.attrs["command_line"]
+    assert_self_described(str(out))
 
 
 def test_impact_runs_the_same_with_the_reference_rule():

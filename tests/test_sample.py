@@ -10,6 +10,7 @@ import time
 import h5py
 import numpy as np
 import pytest
+from file_checks import assert_self_described
 
 from surfindent import samples as sample
 from surfindent.models.granular import plane_speed
@@ -155,6 +156,7 @@ def test_killed_preparation_resumes_to_the_same_sample(tmp_path):
     np.testing.assert_array_equal(a.radii, b.radii)
     np.testing.assert_array_equal(a.positions, b.positions)
     assert a.plane_z == b.plane_z
+    assert_self_described(str(tmp_path / "whole.h5"))
     with h5py.File(str(tmp_path / "whole.h5"), "r") as f:
         assert f.attrs["settle_steps"] >= 5000 and f.attrs["resettle_steps"] >= 10000
         assert abs(f.attrs["plane_force"] - sample.PRESETS["tiny"].preload) < 0.5 * sample.PRESETS["tiny"].preload

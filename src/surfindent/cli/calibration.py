@@ -21,7 +21,7 @@ from ..models.grid import CHOSEN_GRID
 from ..models.units import quantity
 from ..paths import OUT, RESULTS
 from ..scenarios import calibration
-from . import options
+from . import options, outputs
 
 CALIBRATION_RESULTS = os.path.join(RESULTS, "calibration")
 COMMITTED_H5 = os.path.join(CALIBRATION_RESULTS, "calibration.h5")   # read by fit and plot by default
@@ -49,7 +49,7 @@ def parse(argv: list) -> argparse.Namespace:
     options.add_quantity(r, "speed-factor", 1.0)
     options.add_rule(r)
     options.add_threads(r)
-    options.add_output(r, os.path.join(NEW, "calibration.h5"), "HDF5 output; a CSV is written beside it")
+    outputs.add_output(r, os.path.join(NEW, "calibration.h5"), "HDF5 output; a CSV is written beside it")
     f = sub.add_parser("fit", help="fit H to measured depths and diameters", allow_abbrev=False)
     f.add_argument("--measurements", required=True,
                    help="CSV: load_N, depth_mm, diameter_mm, repetition (required)")
@@ -61,7 +61,7 @@ def parse(argv: list) -> argparse.Namespace:
     options.add_quantity(y, "hardness-true", 2.3)
     y.add_argument("--repetitions", type=int, default=2, help="indents per load (default 2)")
     y.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
-    options.add_output(y, os.path.join(NEW, "synthetic_measurements.csv"), "CSV output")
+    outputs.add_output(y, os.path.join(NEW, "synthetic_measurements.csv"), "CSV output")
     p = sub.add_parser("plot", help="draw Fig. 13", allow_abbrev=False)
     p.add_argument("--measurements", help="CSV of measurements to add, with the fit of H (default none)")
     options.add_quantity(p, "min-load", 2000.0)
@@ -71,9 +71,9 @@ def parse(argv: list) -> argparse.Namespace:
                    help="PNG output (default out/calibration/fig13.png)")
     args = ap.parse_args(argv)
     if args.command in ("run", "synthetic"):
-        options.check_output(ap, args.out, args.force)
+        outputs.check_output(ap, args.out, args.force)
     elif args.command == "plot":
-        options.check_output(ap, args.out, True)
+        outputs.check_output(ap, args.out, True)
     for name in ("measurements", "simulated"):
         path = getattr(args, name, None)
         if path and not os.path.isfile(path):
@@ -104,8 +104,8 @@ def run(args: argparse.Namespace) -> None:
         t = time.time()
         r = calibration.run(inputs)
         name = f"H{inputs.hardness / 1e9:g}"
-        groups[name] = {k: r[k] for k in
-                        ("load", "force", "depth", "diameter", "ball_displacement", "x", "y", "final_depth")}
+        groups[name] = {k: r[k] for k in ("load", "force", "depth", "diameter", "ball_displacement")}
+        groups[f"{name}/grid"] = dict(x=r["x"], y=r["y"], depth=r["final_depth"])
         groups[name]["hardness"] = np.array(inputs.hardness)
         groups[name]["speed"] = np.array(r["speed"])
         groups[name]["wall_time_s"] = np.array(time.time() - t)

@@ -13,7 +13,7 @@ from ..dem.reference_rule import MOTIONS
 from ..io.tables import write_csv
 from ..paths import OUT
 from ..samples import default_path
-from . import options
+from . import options, outputs
 
 COLUMNS = ("scene", "motion", "overload_median", "overload_p99", "iv_mm3", "work_ratio", "energy_ratio", "wall_s")
 
@@ -33,9 +33,9 @@ def main(argv: list) -> int:
     ap = options.parser("Velocity motion of yielding spheres against the paper's position update, on four scenes.")
     ap.add_argument("--scenes", nargs="+", choices=motion_study.SCENES, default=list(motion_study.SCENES),
                     help="scenes to run (default all)")
-    options.add_output(ap, os.path.join(OUT, "motion", "motion_comparison.csv"), "CSV output")
+    outputs.add_output(ap, os.path.join(OUT, "motion", "motion_comparison.csv"), "CSV output")
     args = ap.parse_args(argv)
-    options.check_output(ap, args.out, args.force)
+    outputs.check_output(ap, args.out, args.force)
     options.start_yade(args)
     runs = {"impact": motion_study.run_impact, "rain": motion_study.run_rain,
             "compression": lambda m: motion_study.run_compression(m, default_path("small")),

@@ -15,7 +15,7 @@ from ..models.materials import SANDS
 from ..paths import OUT
 from ..samples import PrepInputs, default_path, prepare, save
 from ..scenarios import compression
-from . import options
+from . import options, outputs
 
 
 def parse(argv: list) -> tuple:
@@ -47,7 +47,7 @@ def parse(argv: list) -> tuple:
                          help="safety factor of the stiffness-based time step, in (0, 1]")
     ap.add_argument("--full-grid", action="store_true", help="build the whole 1 cm x 1 cm plate (no trimming)")
     options.add_rule(ap)
-    options.add_output(ap, None, "HDF5 output", "out/compression/<run>.h5")
+    outputs.add_output(ap, None, "HDF5 output", "out/compression/<run>.h5")
     ap.add_argument("--plot", default=None, help="PNG figure of the run (default: none)")
     options.add_checkpoints(ap, 20000)
     ap.add_argument("--keep-checkpoint", action="store_true", help="keep the checkpoint after a finished run")
@@ -71,9 +71,9 @@ def parse(argv: list) -> tuple:
         args.out = os.path.join(OUT, "compression", run_name(inputs, args.sand, args.preset) + ".h5")
     if args.checkpoint_dir is None:
         args.checkpoint_dir = os.path.splitext(args.out)[0] + ".ckpt"
-    options.check_output(ap, args.out, args.force)
+    outputs.check_output(ap, args.out, args.force)
     if args.plot:
-        options.check_output(ap, args.plot, True, "--plot")
+        outputs.check_output(ap, args.plot, True, "--plot")
     return args, inputs
 
 
@@ -138,11 +138,11 @@ def main(argv: list) -> int:
     start = time.time()
     run = compression.Compression(inputs, checkpoint_dir=args.checkpoint_dir, checkpoint_every=args.checkpoint_every,
                                   progress=None if args.quiet else lambda p: print(progress_line(p), flush=True))
-    options.announce_checkpoints(args.out, args.checkpoint_dir, run.key())
+    outputs.announce_checkpoints(args.out, args.checkpoint_dir, run.key())
     run.run()
     datasets, groups, scalars = run.results()
     write_results(args.out, datasets, inputs=compression.inputs_dict(inputs, run.smp),
-                  units=dict(compression.UNITS, grid_x="m", grid_y="m"), groups=groups, scalars=scalars)
+                  units=compression.UNITS, groups=groups, scalars=scalars)
     if not args.keep_checkpoint:
         checkpoint.clear(args.checkpoint_dir)
     print(f"{scalars['n_grains']} grains, {scalars['n_grid_spheres']} grid spheres, {scalars['steps']} steps, "

@@ -9,7 +9,7 @@ import os
 
 from ..io.readers import read_compression_summary
 from ..reports import compression_figures, compression_summary
-from . import options
+from . import options, outputs
 
 
 def main(argv: list) -> int:
@@ -26,7 +26,7 @@ def main(argv: list) -> int:
     """
     ap = options.parser("Figures and summaries of the granular compression runs (paper Figs. 9 and 10).")
     ap.add_argument("what", choices=("summarize", "fig9", "fig10", "all"))
-    options.add_report_folders(ap, "compression")
+    outputs.add_report_folders(ap, "compression")
     ap.add_argument("--preset", default="small",
                     help="runs whose file name holds _<preset>_: small (default), full, full-tiled, ...")
     args = ap.parse_args(argv)
@@ -39,7 +39,7 @@ def main(argv: list) -> int:
         print(f"{len(runs)} runs in {compression_summary.summary_path(args.out_dir, args.preset)}")
         return 0
     name = os.path.basename(compression_summary.summary_path(args.out_dir, args.preset))
-    runs = list(read_compression_summary(options.summary_to_read(args.out_dir, name, "compression")).values())
+    runs = list(read_compression_summary(outputs.summary_to_read(args.out_dir, name, "compression")).values())
     if not runs:
         options.die("no summary: run `compression_figures.py summarize` first")
     for fig in (("fig9", "fig10") if args.what == "all" else (args.what,)):

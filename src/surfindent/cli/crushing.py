@@ -16,7 +16,7 @@ from ..io.hdf5 import write_results
 from ..paths import OUT
 from ..scenarios import crushing
 from ..scenarios.crushing_scene import GRAIN_DIAMETERS, PLATES, PRESETS
-from . import options
+from . import options, outputs
 
 
 def parse(argv: list) -> tuple:
@@ -48,7 +48,7 @@ def parse(argv: list) -> tuple:
     ap.add_argument("--seed", type=int, default=defaults.seed, help=f"of the strengths (default {defaults.seed})")
     options.add_grid(ap, rs=quantity("rs").from_si(defaults.rs), ov=defaults.ov)
     options.add_rule(ap)
-    options.add_output(ap, None, "HDF5 output", "out/crushing/<run>.h5")
+    outputs.add_output(ap, None, "HDF5 output", "out/crushing/<run>.h5")
     ap.add_argument("--plot", default=None, help="PNG of Fig. 14 for this run (default: none)")
     options.add_checkpoints(ap, 50000)
     ap.add_argument("--keep-checkpoint", action="store_true", help="keep the checkpoint after a finished run")
@@ -72,9 +72,9 @@ def parse(argv: list) -> tuple:
         args.out = os.path.join(OUT, "crushing", run_name(inputs) + ".h5")
     if args.checkpoint_dir is None:
         args.checkpoint_dir = os.path.splitext(args.out)[0] + ".ckpt"
-    options.check_output(ap, args.out, args.force)
+    outputs.check_output(ap, args.out, args.force)
     if args.plot:
-        options.check_output(ap, args.plot, True, "--plot")
+        outputs.check_output(ap, args.plot, True, "--plot")
     return args, inputs
 
 
@@ -132,7 +132,7 @@ def main(argv: list) -> int:
     target = inputs.target_force
     run = crushing.Crushing(inputs, checkpoint_dir=args.checkpoint_dir, checkpoint_every=args.checkpoint_every,
                             progress=None if args.quiet else lambda p: print(progress_line(p, target), flush=True))
-    options.announce_checkpoints(args.out, args.checkpoint_dir, run.key())
+    outputs.announce_checkpoints(args.out, args.checkpoint_dir, run.key())
     run.run()
     datasets, groups, scalars = run.results()
     write_results(args.out, datasets, inputs=crushing.inputs_dict(inputs), units=crushing.UNITS, groups=groups,

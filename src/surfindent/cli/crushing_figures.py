@@ -9,7 +9,7 @@ import os
 from ..io.readers import read_crushing_summary
 from ..reports import crushing_summary
 from ..reports.crushing_figures import fig14
-from . import options
+from . import options, outputs
 
 
 def main(argv: list) -> int:
@@ -26,7 +26,7 @@ def main(argv: list) -> int:
     """
     ap = options.parser("The crushing summary and the paper's Fig. 14.")
     ap.add_argument("what", choices=("summarize", "fig14"))
-    options.add_report_folders(ap, "crushing")
+    outputs.add_report_folders(ap, "crushing")
     ap.add_argument("--sand", choices=("GB", "AT"), default=None, help="fig14: the runs of this sand (default both)")
     ap.add_argument("--runs", nargs="+", default=None,
                     help="fig14: these runs of the summary (names; default all, by sand)")
@@ -39,7 +39,7 @@ def main(argv: list) -> int:
             options.die(str(e))
         print(f"{len(runs)} runs in {os.path.join(args.out_dir, crushing_summary.SUMMARY)} and crushing_runs.csv")
         return 0
-    runs = read_crushing_summary(options.summary_to_read(args.out_dir, crushing_summary.SUMMARY, "crushing"))
+    runs = read_crushing_summary(outputs.summary_to_read(args.out_dir, crushing_summary.SUMMARY, "crushing"))
     if not runs:
         options.die("no crushing summary: run `crushing_figures.py summarize` first")
     if args.runs:

@@ -71,6 +71,10 @@ def run(main, argv: list, name: str) -> int:
         if "KeyboardInterrupt" in str(e):
             return interrupted(name)
         raise
+    except BrokenPipeError:
+        # the reader of the output went away (``| head``): stop quietly, as a Unix tool does
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except (ValueError, OSError) as e:
         if os.environ.get("SURFINDENT_DEBUG"):
             raise

@@ -9,10 +9,9 @@ import time
 from ..io.hdf5 import write_results
 from ..paths import OUT
 from ..scenarios import impact
-from . import options
+from . import options, outputs
 
-UNITS = dict(time="s", displacement="m", force="N", indentation_volume="m^3", yield_area="m^2", velocity="m/s",
-             x="m", y="m", final_depth="m")
+CURVES = ("time", "displacement", "force", "indentation_volume", "yield_area", "velocity")
 
 
 def parse(argv: list) -> tuple:
@@ -37,7 +36,7 @@ def parse(argv: list) -> tuple:
     options.add_rule(ap)
     options.add_quiet(ap)
     options.add_threads(ap)
-    options.add_output(ap, os.path.join(OUT, "impact.h5"))
+    outputs.add_output(ap, os.path.join(OUT, "impact.h5"))
     ap.add_argument("--plot", default=None, help="PNG figure of the run (default: none)")
     args = ap.parse_args(argv)
     try:
@@ -47,9 +46,9 @@ def parse(argv: list) -> tuple:
                                      motion=args.motion, grid_convention=args.grid_convention)
     except ValueError as e:
         ap.error(str(e))
-    options.check_output(ap, args.out, args.force)
+    outputs.check_output(ap, args.out, args.force)
     if args.plot:
-        options.check_output(ap, args.plot, True, "--plot")
+        outputs.check_output(ap, args.plot, True, "--plot")
     return args, inputs
 
 
@@ -67,7 +66,7 @@ def main(argv: list) -> int:
         Exit status.
     """
     args, inputs = parse(argv)
-    options.announce_checkpoints(args.out)
+    outputs.announce_checkpoints(args.out)
     options.start_yade(args)
     start = time.time()
 
@@ -77,7 +76,8 @@ def main(argv: list) -> int:
     result = impact.run(inputs, progress=None if args.quiet else progress)
     wall = time.time() - start
     theory = inputs.theory_volume() if inputs.plastic else None
-    write_results(args.out, {k: result[k] for k in UNITS}, inputs=impact.inputs_dict(inputs), units=UNITS,
+    write_results(args.out, {k: result[k] for k in CURVES}, inputs=impact.inputs_dict(inputs),
+                  groups={"grid": dict(x=result["x"], y=result["y"], depth=result["final_depth"])},
                   scalars=dict(dt=result["dt"], steps=result["steps"], wall_time_s=wall,
                                area_per_sphere=result["area_per_sphere"], n_spheres=result["n_spheres"],
                                plastic_work=result["plastic_work"]))

@@ -10,7 +10,7 @@ import os
 from ..io.readers import read_impact_summary
 from ..models.grid import PAPER_OV, PAPER_RS
 from ..reports import impact_figures, impact_summary
-from . import options
+from . import options, outputs
 
 
 def main(argv: list) -> int:
@@ -27,7 +27,7 @@ def main(argv: list) -> int:
     """
     ap = options.parser("The paper's Figs. 5, 6a and 6b from the impact sweep, one command each.")
     ap.add_argument("what", choices=("summarize", "fig5", "fig6a", "fig6b", "all"))
-    options.add_report_folders(ap, "impact")
+    outputs.add_report_folders(ap, "impact")
     args = ap.parse_args(argv)
     os.makedirs(args.out_dir, exist_ok=True)
     if args.what == "summarize":
@@ -39,7 +39,7 @@ def main(argv: list) -> int:
               "impact_runs.csv and deviation_table.csv")
         return 0
     try:
-        rows, curves, _ = read_impact_summary(options.summary_to_read(args.out_dir, impact_summary.SUMMARY, "impact"))
+        rows, curves, _ = read_impact_summary(outputs.summary_to_read(args.out_dir, impact_summary.SUMMARY, "impact"))
     except ValueError as e:
         options.die(f"{e}; run 'impact_figures.py summarize' first")
     for fig in (("fig5", "fig6a", "fig6b") if args.what == "all" else (args.what,)):

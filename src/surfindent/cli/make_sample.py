@@ -15,7 +15,7 @@ import time
 
 from ..models.materials import SANDS
 from ..samples import PrepInputs, default_path, prepare, save, tile
-from . import options
+from . import options, outputs
 
 
 def main(argv: list) -> int:
@@ -35,7 +35,7 @@ def main(argv: list) -> int:
                     help="full: 3 mm box, one grain's mass, 10 N; small: 1 mm box, 1/9 of it (default small)")
     ap.add_argument("--sand", choices=sorted(SANDS), default="GB", help="sand type (default GB)")
     ap.add_argument("--seed", type=int, default=1, help="seed of the loose cloud (default 1)")
-    options.add_output(ap, None, "HDF5 file", "data/samples/<sand>_<preset>_seed<seed>.h5")
+    outputs.add_output(ap, None, "HDF5 file", "data/samples/<sand>_<preset>_seed<seed>.h5")
     ap.add_argument("--tile", type=int, default=0,
                     help="instead of preparing: N x N copies of the small sample, N >= 2 (box N times wider; "
                          "default 0: prepare)")
@@ -55,15 +55,15 @@ def main(argv: list) -> int:
             ap.error(f"--tile copies {src}: make it first with --preset small")
         out = args.out or os.path.join(os.path.dirname(src),
                                        f"{args.sand}_small_tiled{args.tile}x{args.tile}_seed{args.seed}.h5")
-        options.check_output(ap, out, args.force)
+        outputs.check_output(ap, out, args.force)
         tile(src, args.tile, out)
         print(f"sample: {out} ({args.tile} x {args.tile} copies of {src})")
         return 0
     prep = PrepInputs(preset=args.preset, sand=args.sand, seed=args.seed)
     out = args.out or default_path(args.preset, args.sand, args.seed)
-    options.check_output(ap, out, args.force)
+    outputs.check_output(ap, out, args.force)
     ckpt = os.path.splitext(out)[0] + ".ckpt" if args.checkpoint_every else None
-    options.announce_checkpoints(out, ckpt)
+    outputs.announce_checkpoints(out, ckpt)
     options.start_yade(args)
     start = time.time()
 

@@ -9,15 +9,19 @@ lists of mixed types) are stored as JSON text; :func:`decode_attr` undoes that. 
 are read by :mod:`surfindent.io.readers`.
 """
 import contextlib
+import hashlib
 import json
 import os
 import platform
+import shlex
 import subprocess
+import sys
 from typing import Iterator
 
 import h5py
 import numpy as np
 
+from ..models.units import file_unit
 from . import atomic
 
 COMPLETE = "surfindent_complete"
@@ -31,7 +35,8 @@ def versions() -> dict:
     dict of str
         surfindent, python, numpy, h5py, yade (``"not loaded"`` when YADE is not imported)
         and its features, the Debian release, and the git commit of the package's checkout
-        (``git describe --always --dirty``; ``"unknown"`` outside a checkout).
+        (``git describe --always --dirty``; ``"unknown"`` outside a checkout) and whether
+        it had uncommitted changes (``git_uncommitted_changes``: yes, no, unknown).
     """
     from .. import __version__
     out = {"surfindent": __version__, "python": platform.python_version(), "numpy": np.__version__,
@@ -54,7 +59,26 @@ def versions() -> dict:
     except (OSError, subprocess.SubprocessError):
         commit = ""
     out["git_commit"] = commit or "unknown"
+    out["git_uncommitted_changes"] = "yes" if commit.endswith("-dirty") else ("no" if commit else "unknown")
     return out
+
+
+def file_sha256(path: str) -> str:
+    """SHA-256 of a file's bytes, in hex (the identity of an input file such as a sample).
+
+    Parameters
+    ----------
+    path : str
+
+    Returns
+    -------
+    str
+    """
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
 
 
 def encode_attr(value) -> object:
@@ -129,7 +153,12 @@ def new_file(path: str) -> Iterator[h5py.File]:
 
 def write_results(path: str, datasets: dict, inputs: dict, units: dict = None, groups: dict = None,
                   scalars: dict = None) -> None:
-    """Write a run's HDF5 file atomically, with its inputs and the versions of the tools.
+    """Write a run's HDF5 file atomically, self-described: units, inputs, versions, command line.
+
+    Every dataset gets a ``units`` attribute (SI; from ``units``, else by its name from
+    :data:`surfindent.models.units.FILE_UNITS`), and group ``input_units`` gives the unit of
+    every input. The file's attributes hold the command line that made it, and group
+    ``versions`` the tools and whether the checkout had uncommitted changes.
 
     Parameters
     ----------
@@ -141,27 +170,37 @@ def write_results(path: str, datasets: dict, inputs: dict, units: dict = None, g
         The run's parameters and seed (name -> scalar, string or list), stored as attributes
         of group ``inputs``.
     units : dict, optional
-        Dataset name -> unit string, stored as the dataset's ``units`` attribute.
+        Dataset path (``"force"``, ``"grid/x"``) or name -> unit string, where the name alone
+        does not say it.
     groups : dict, optional
         Group name (may contain ``/``) -> {dataset name -> array}, for nested data.
     scalars : dict, optional
         Facts of the run (time step, wall time, ...), stored as attributes of the file.
     """
+    units = units or {}
+
+    def put(where, name, data, full):
+        data = np.asarray(data)
+        text = data.dtype.kind in "SUO"
+        where.create_dataset(name, data=data).attrs["units"] = \
+            units.get(full) or units.get(name) or file_unit(name, "" if text else 0.0)
+
     with new_file(path) as f:
         for name, data in datasets.items():
-            d = f.create_dataset(name, data=np.asarray(data))
-            if units and name in units:
-                d.attrs["units"] = units[name]
+            put(f, name, data, name)
         for gname, content in (groups or {}).items():
             g = f.create_group(gname)
             for name, data in content.items():
-                g.create_dataset(name, data=np.asarray(data))
+                put(g, name, data, f"{gname}/{name}")
         g = f.create_group("inputs")
+        u = f.create_group("input_units")
         for k, v in inputs.items():
             g.attrs[k] = encode_attr(v)
+            u.attrs[k] = file_unit(k, v)
         g = f.create_group("versions")
         for k, v in versions().items():
             g.attrs[k] = v
+        f.attrs["command_line"] = shlex.join([os.path.basename(sys.argv[0]) or "python3", *sys.argv[1:]])
         for k, v in (scalars or {}).items():
             f.attrs[k] = encode_attr(v)
 

@@ -29,7 +29,7 @@ import numpy as np
 
 from .hdf5 import decode_attr, is_complete
 
-NOT_DATA = ("inputs", "versions")
+NOT_DATA = ("inputs", "versions", "input_units")
 
 
 def _require(path, what):
@@ -79,6 +79,8 @@ def read_run(path: str) -> dict:
         out = {k: (v[()] if isinstance(v, h5py.Dataset) else _group(v)) for k, v in f.items() if k not in NOT_DATA}
         out["inputs"] = {k: decode_attr(v) for k, v in f["inputs"].attrs.items()}
         out["versions"] = {k: decode_attr(v) for k, v in f["versions"].attrs.items()}
+        out["input_units"] = {k: decode_attr(v) for k, v in f["input_units"].attrs.items()} if "input_units" in f \
+            else {}
         out["scalars"] = {k: decode_attr(v) for k, v in f.attrs.items()}
     return out
 

@@ -170,3 +170,60 @@ def quantity(name: str) -> Quantity:
     Quantity
     """
     return QUANTITIES[name]
+
+
+# SI unit of every quantity stored in the project's files (datasets by their name, inputs
+# by their key), for the ``units`` attributes: "-" a dimensionless number or count, "steps"
+# a number of time steps. Text and flags have no unit ("-"). Explicit units given to the
+# writer take precedence; a numeric name missing here is written as "unknown" (a test
+# fails on it).
+FILE_UNITS = {
+    # lengths [m]
+    **dict.fromkeys((
+        "rs", "radius", "radii", "indenter_radius", "ball_radius", "d_limit", "d_ref", "diameter", "diameter_threshold",
+        "footprint_radius", "grid_size", "hertz_delta_max", "loading_path", "plate", "plate_size", "sample_box",
+        "sample_plane_z", "x", "y", "depth", "positions", "position", "displacement", "path", "gap", "depth_bottom",
+        "depth_top", "ball_displacement", "box", "plane_z", "d_min", "d_max", "z", "d43", "cluster_length"), "m"),
+    **dict.fromkeys(("hardness", "pressure", "cohesion", "sigma_ref", "strength", "stress"), "Pa"),
+    **dict.fromkeys(("velocity", "approach_speed", "speed", "plane_speed"), "m/s"),
+    **dict.fromkeys(("force", "floor_force", "load", "loads", "load_top", "load_bottom", "hertz_force_max",
+                     "target_force", "sample_preload", "preload", "plane_force"), "N"),
+    **dict.fromkeys(("indentation_volume", "theory_volume", "iv_bottom", "iv_top", "volume"), "m^3"),
+    **dict.fromkeys(("yield_area", "area_per_sphere"), "m^2"),
+    **dict.fromkeys(("time", "dt", "wall_time_s", "wall_s"), "s"),
+    **dict.fromkeys(("mass", "mass_before", "mass_after"), "kg"), "density": "kg/m^3",
+    **dict.fromkeys(("plastic_work", "kinetic_energy_jump", "kinetic_before", "kinetic_after"), "J"),
+    **dict.fromkeys(("check_every", "control_every", "record_every", "stats_every", "hold_steps", "max_steps",
+                     "iteration", "steps"), "steps"),
+    **dict.fromkeys((
+        "ov", "damping", "dt_safety", "inertial", "inertial_number", "load_factor", "overshoot", "speed_factor",
+        "weibull_m", "snapshots", "n_grains", "seed", "sample_seed", "n_fragments", "n_breaks", "ratio",
+        "mass_fraction", "solid_fraction", "inside", "contacts_hist", "angle_hist", "projected_hist",
+        "n_contacts", "fraction", "cluster", "overlap_grain_grain_max", "overlap_grain_grain_p80",
+        "overlap_grain_surface_max", "overlap_grain_surface_p80", "cloud_fraction", "compaction_inertial",
+        "gravity_factor", "hold_speed_factor", "hold_tolerance", "reduced_friction", "settle_tolerance"), "-"),
+    **dict.fromkeys(("angle_edges_deg", "projected_edges_deg"), "deg"),
+}
+
+
+def file_unit(name: str, value=None) -> str:
+    """The unit of a stored quantity, by its name (the last part of a dataset's path).
+
+    Parameters
+    ----------
+    name : str
+        Dataset name or input key; ``"snapshots/depth"`` is looked up as ``"depth"``.
+    value : optional
+        The value: text and flags have no unit ("-").
+
+    Returns
+    -------
+    str
+        From :data:`FILE_UNITS`; "-" for text or flags; "unknown" otherwise.
+    """
+    leaf = name.rsplit("/", 1)[-1]
+    if leaf in FILE_UNITS:
+        return FILE_UNITS[leaf]
+    if isinstance(value, (str, bool)) or value is None:
+        return "-"
+    return "unknown"

@@ -141,7 +141,7 @@ def compression_run(h5_path: str, png_path: str) -> None:
             _not_recorded(ax[1, 3], "projected angles")
         depth = snaps["depth"][last] * 1e6
         if depth.size and run["inputs"]["mode"] == "plastic":
-            sc = ax[1, 2].scatter(run["grid_x"] * 1e3, run["grid_y"] * 1e3, c=depth, s=8, cmap="viridis")
+            sc = ax[1, 2].scatter(run["grid"]["x"] * 1e3, run["grid"]["y"] * 1e3, c=depth, s=8, cmap="viridis")
             box = run["inputs"]["box"] * 1e3
             ax[1, 2].add_patch(Rectangle((0, 0), box, box, fill=False, ec="tab:red", lw=1.5, label="sample box"))
             ax[1, 2].legend(loc="upper right", fontsize="small")

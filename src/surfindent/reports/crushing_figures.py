@@ -82,7 +82,7 @@ def _cluster(fig, ax, run):
     ax.set_xlabel("x [mm]")
     ax.set_ylabel("y [mm]")
     s = run["scalars"]
-    ax.set_title(f"fragments from above: {s['fragments']}, cluster {s['cluster_length'] * 1e3:.2f} mm",
+    ax.set_title(f"{s['fragments']} fragments from above\ncluster {s['cluster_length'] * 1e3:.2f} mm long",
                  fontsize="medium")
 
 
@@ -123,12 +123,13 @@ def fig14(runs: list, png_path: str) -> None:
                          ls="-" if run["inputs"]["plates"] == "rigid" else "--", label=label(run))
         t = run["time"] * 1e3
         last[1].plot(t, run["n_breaks"], label=label(run))
-        last[2].plot(t, run["load_top"] / 1e3, label=label(run))
+        line, = last[2].plot(t, run["load_top"] / 1e3, label=label(run))
+        last[2].axhline(run["inputs"]["target_force"] / 1e3, color=line.get_color(), ls=":", lw=1, zorder=3)
         last[3].plot(t, run["iv_bottom"] * 1e9, label=label(run))
     last[0].set_xlabel("overlap / smaller radius [-] (solid: rigid plates)")
     last[0].set_ylabel("probability density")
     last[1].set_ylabel("breakage events")
-    last[2].set_ylabel("load on the top plate [kN]")
+    last[2].set_ylabel("load on the top plate [kN] (dotted: target)")
     last[3].set_ylabel("$I_V$ of the bottom plate [mm³]")
     for a in last[1:]:
         a.set_xlabel("time [ms]")

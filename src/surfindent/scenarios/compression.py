@@ -286,13 +286,13 @@ class Compression:
         -------
         tuple
             ``(datasets, groups, scalars)`` for :func:`surfindent.io.hdf5.write_results`:
-            the records (:data:`RECORDED`, units :data:`UNITS`) and the grid's x, y [m];
-            the snapshots and the path statistics (:data:`PATH_STATS`); the facts of the run.
+            the records (:data:`RECORDED`, units :data:`UNITS`); group ``grid`` (x, y [m],
+            inside: 1 for the spheres under the sample box), the snapshots and the path
+            statistics (:data:`PATH_STATS`); the facts of the run.
         """
         from yade import O
         datasets = {k: np.array(v) for k, v in self.rec.items()}
-        datasets.update(grid_x=self.sc.grid_xy[:, 0], grid_y=self.sc.grid_xy[:, 1],
-                        grid_inside=self.sc.inside.astype(np.int8))
+        grid = dict(x=self.sc.grid_xy[:, 0], y=self.sc.grid_xy[:, 1], inside=self.sc.inside.astype(np.int8))
         snaps = {"path": np.array(self.snaps["path"]), "contacts_hist": np.array(self.snaps["contacts_hist"]),
                  "angle_hist": np.array(self.snaps["angle_hist"]), "n_contacts": np.array(self.snaps["n_contacts"]),
                  "depth": np.array(self.snaps["depth"]).reshape(len(self.snaps["path"]), -1),
@@ -307,7 +307,7 @@ class Compression:
                        resumed_from_iteration=-1 if self.resumed_from is None else self.resumed_from,
                        wall_time_s=self.state["wall_s"])
         stats = {k: np.array(v) for k, v in self.snaps["stats"].items()}
-        return datasets, {"snapshots": snaps, "path_stats": stats}, scalars
+        return datasets, {"grid": grid, "snapshots": snaps, "path_stats": stats}, scalars
 
 
 __all__ = ["MODES", "RECORDED", "UNITS", "CompressionInputs", "Scene", "Compression", "build", "inputs_dict"]

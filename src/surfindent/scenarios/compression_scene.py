@@ -16,6 +16,7 @@ from ..dem.bodies import add_box, add_grains, add_grid, frict_mat
 from ..dem.engines import engines, time_stepper
 from ..dem.reference_rule import DEFAULT_MOTION
 from ..dem.surface import BOTTOM, Surface, check_rule_options
+from ..io.hdf5 import file_sha256
 from ..io.readers import Sample
 from ..models.grid import CONVENTIONS, GridSpec, scene_area_per_sphere
 from ..models.materials import SANDS, STEEL
@@ -182,7 +183,7 @@ def build(inputs: CompressionInputs, smp: Sample) -> Scene:
 
 
 def inputs_dict(inputs: CompressionInputs, smp: Sample) -> dict:
-    """The inputs as a flat dict with the sample's provenance (sand, preset, seed, file).
+    """The inputs as a flat dict with the sample's provenance (sand, preset, seed, file, its SHA-256).
 
     Parameters
     ----------
@@ -196,5 +197,6 @@ def inputs_dict(inputs: CompressionInputs, smp: Sample) -> dict:
     d = asdict(inputs)
     d["snapshots"] = list(inputs.snapshots)
     d.update(sand=smp.sand, sample_preset=smp.preset, sample_seed=smp.seed, sample_box=smp.box,
-             sample_preload=smp.preload, sample_plane_z=smp.plane_z, n_grains=len(smp.radii))
+             sample_preload=smp.preload, sample_plane_z=smp.plane_z, n_grains=len(smp.radii),
+             sample_sha256=file_sha256(smp.path))
     return d

@@ -1,0 +1,127 @@
+"""Where a command writes: ``--out`` and ``--force``, the checks made before a run starts,
+the checkpoints found beside its output, and the folders of the summary commands.
+
+An output is refused before any work when it exists (without ``--force``) or cannot be
+written; a run says at its start that it resumes a checkpoint, and names the checkpoints
+of other, unfinished runs in its folder. Summaries and figures go under ``out/`` unless a
+command is told to write into ``data/results``.
+"""
+import os
+import sys
+import tempfile
+
+from ..paths import OUT, REPO, RESULTS
+
+
+def add_output(ap, default, what: str = "HDF5 output file", shown: str = None) -> None:
+    """``--out`` and ``--force`` (an existing output is refused without it).
+
+    Parameters
+    ----------
+    ap : argparse.ArgumentParser
+    default : str or None
+        Default path (None: the command makes one from its inputs).
+    what : str, optional
+        What the file is, for the help text.
+    shown : str, optional
+        The default as the help shows it (default: ``default`` relative to the checkout).
+    """
+    if shown is None:
+        shown = os.path.relpath(default, REPO) if default and default.startswith(REPO + os.sep) else default
+    ap.add_argument("--out", default=default, help=f"{what} (default {shown})")
+    ap.add_argument("--force", action="store_true", help="replace --out if it exists (default: refuse)")
+
+
+def check_output(ap, path: str, force: bool, option: str = "--out") -> None:
+    """Refuse, before any work, an output that exists (without ``--force``) or cannot be written.
+
+    Parameters
+    ----------
+    ap : argparse.ArgumentParser
+        Its ``error`` reports the refusal (one line, exit status 2).
+    path : str
+    force : bool
+        Whether an existing file may be replaced.
+    option : str, optional
+        The option's name, for the message.
+    """
+    path = os.path.abspath(path)
+    if os.path.isdir(path):
+        ap.error(f"{option} {path} is a folder, not a file")
+    if os.path.exists(path) and not force:
+        ap.error(f"{option} {path} exists: give --force to replace it, or another {option}")
+    folder = os.path.dirname(path)
+    try:
+        os.makedirs(folder, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=folder, prefix=".write-test-"):
+            pass
+    except OSError as e:
+        ap.error(f"{option} {path} cannot be written: {e.strerror or e}")
+
+
+def announce_checkpoints(out: str, own: str = None, key: dict = None) -> None:
+    """Say, at the start of a run, that it resumes, and which other runs beside it never finished.
+
+    Parameters
+    ----------
+    out : str
+        The run's output file: checkpoint folders beside it are looked at.
+    own : str, optional
+        The run's own checkpoint folder.
+    key : dict, optional
+        The run's checkpoint key (with ``own``): a checkpoint of another run is refused here,
+        before any work, with the one-line error of :func:`surfindent.dem.checkpoint.latest`.
+    """
+    from ..dem import checkpoint
+    own = os.path.abspath(own) if own else None
+    if own is not None and key is not None:
+        step = checkpoint.resumable_step(own, key)
+        if step is not None:
+            print(f"resuming from the checkpoint at step {step} in {own}", flush=True)
+    for path, step in checkpoint.unfinished(os.path.dirname(os.path.abspath(out))):
+        if os.path.abspath(path) != own:
+            print(f"note: {path} holds a run stopped at step {step}: its own command resumes it "
+                  "(delete the folder if it is not wanted)", file=sys.stderr, flush=True)
+
+
+def add_report_folders(ap, scenario: str) -> None:
+    """``--runs-dir`` and ``--out-dir`` of a summary-and-figures command, both ``out/<scenario>`` by default.
+
+    Summaries and figures are written under ``out/``; the committed ones under
+    ``data/results/<scenario>`` are replaced only when ``--out-dir`` names that folder.
+
+    Parameters
+    ----------
+    ap : argparse.ArgumentParser
+    scenario : str
+        e.g. ``"impact"``.
+    """
+    ap.add_argument("--runs-dir", default=os.path.join(OUT, scenario),
+                    help=f"folder of the run files (default out/{scenario})")
+    ap.add_argument("--out-dir", default=os.path.join(OUT, scenario),
+                    help=f"folder the summary and figures are written to (default out/{scenario}; "
+                         f"data/results/{scenario} replaces the committed ones)")
+
+
+def summary_to_read(out_dir: str, name: str, scenario: str) -> str:
+    """The summary a figure is drawn from: the one in ``out_dir``, else the committed one (said so).
+
+    Parameters
+    ----------
+    out_dir : str
+    name : str
+        File name of the summary.
+    scenario : str
+        Its folder under ``data/results``.
+
+    Returns
+    -------
+    str
+        The path to read (``out_dir``'s when neither exists: its reader says what is missing).
+    """
+    path = os.path.join(out_dir, name)
+    committed = os.path.join(RESULTS, scenario, name)
+    if not os.path.exists(path) and os.path.exists(committed):
+        print(f"no {path}: drawing from the committed {os.path.relpath(committed, REPO)}")
+        return committed
+    return path
