@@ -11,6 +11,7 @@ import re
 import shutil
 import signal
 import subprocess
+import sys
 import time
 
 import h5py
@@ -233,6 +234,60 @@ def test_a_run_shows_no_yade_banner_and_opens_no_server(tmp_path):
     assert p.returncode == 0, p.stderr
     for noise in ("Using python version", "TCP python prompt", "XMLRPC", "auth cookie", "Welcome to Yade"):
         assert noise not in p.stdout + p.stderr
+
+
+def _listening_inodes():
+    """Socket inodes in the LISTEN state (TCP, IPv4 and IPv6)."""
+    inodes = set()
+    for table in ("/proc/net/tcp", "/proc/net/tcp6"):
+        try:
+            rows = open(table).read().splitlines()[1:]
+        except OSError:
+            continue
+        inodes |= {r.split()[9] for r in rows if r.split()[3] == "0A"}
+    return inodes
+
+
+def _open_listening_sockets(pid):
+    """The listening sockets a process (and its threads) holds open."""
+    listening, found = _listening_inodes(), []
+    for fd in glob.glob(f"/proc/{pid}/fd/*"):
+        try:
+            target = os.readlink(fd)
+        except OSError:
+            continue
+        if target.startswith("socket:[") and target[8:-1] in listening:
+            found.append(target)
+    return found
+
+
+@pytest.mark.yade
+def test_a_scenario_run_opens_no_listening_socket_and_gives_the_launchers_result(tmp_path):
+    """Watched in the socket table while it runs: no TCP port (the yade launcher opens two);
+    and the same impact run through ``yade -n -x`` gives the same datasets bit for bit."""
+    env = dict(os.environ, YADE_PREFIX=PREFIX)
+    ours, launched = tmp_path / "python.h5", tmp_path / "launcher.h5"
+    args = ["--velocity", "20", "--quiet"]
+    proc = subprocess.Popen([os.path.join(SCRIPTS, "impact.py"), *args, "--out", str(ours)], env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    seen, looks = [], 0
+    while proc.poll() is None:
+        seen += _open_listening_sockets(proc.pid)
+        looks += 1
+        time.sleep(0.05)
+    assert proc.returncode == 0 and looks >= 5, "the run was watched while it ran"
+    assert not seen
+    yade = subprocess.Popen(["yade", "-n", "-x", os.path.join(SCRIPTS, "impact.py"), *args, "--out", str(launched)],
+                            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline, opened = time.time() + 60, []
+    while yade.poll() is None and not opened and time.time() < deadline:
+        opened = _open_listening_sockets(yade.pid)
+        time.sleep(0.05)
+    yade.wait(timeout=300)
+    assert opened, "the launcher's servers are seen by the same check (the check can fail)"
+    same = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "same_results.py"), str(ours), str(launched)],
+                          capture_output=True, text=True)
+    assert same.returncode == 0, same.stdout
 
 
 # 6. summaries leave data/ alone ------------------------------------------------------------
