@@ -19,8 +19,17 @@ from surfindent.dem import locate  # noqa: E402
 PREFIX = os.environ.get("SURFINDENT_YADE_PREFIX", os.path.join(ROOT, "build", "prefix"))
 YADE_LOADED = False
 if os.path.isdir(locate.lib_dir(PREFIX)):
+    # the tests' own process runs YADE on every core (the engine tests check its OpenMP
+    # loop); OpenMP reads the count when YADE loads, and the scripts the tests start must
+    # not inherit it: they keep their own default of one thread
+    _threads = os.environ.get("OMP_NUM_THREADS")
+    os.environ["OMP_NUM_THREADS"] = str(os.cpu_count() or 1)
     locate.ensure_importable(PREFIX)
     import yade  # noqa: E402,F401  (loads the plugins under the prefix)
+    if _threads is None:
+        del os.environ["OMP_NUM_THREADS"]
+    else:
+        os.environ["OMP_NUM_THREADS"] = _threads
     YADE_LOADED = True
 
 

@@ -163,7 +163,10 @@ def test_ctrl_c_says_where_and_the_same_command_resumes_and_others_mention_the_c
     while not pointer.exists() and time.time() < deadline and proc.poll() is None:
         time.sleep(0.5)
     proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=120)
+    try:
+        _, err = proc.communicate(timeout=120)
+    finally:
+        proc.kill()                          # a run that ignored Ctrl-C must not outlive the test
     assert proc.returncode == 130, err
     assert "Traceback" not in err
     assert re.search(r"interrupted at step \d+; run the same command to resume", err), err

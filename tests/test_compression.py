@@ -220,7 +220,7 @@ def test_bad_inputs_are_refused_before_running():
         compression.CompressionInputs(sample=SAMPLE, inertial=0.5)
     r = subprocess.run(["yade", "-n", "-x", os.path.join(ROOT, "scripts", "compression.py"), "--ov", "0.5"],
                        capture_output=True, text=True)
-    assert r.returncode == 2 and "ov must be >= 1" in r.stderr
+    assert r.returncode == 2 and "--ov: 0.5 is outside the plausible range 1 to 10" in r.stderr
     r = subprocess.run(["yade", "-n", "-x", os.path.join(ROOT, "scripts", "compression.py"), "--sample",
                         os.path.join(ROOT, "no-such-sample.h5")], capture_output=True, text=True)
     assert r.returncode == 2 and "does not exist" in r.stderr

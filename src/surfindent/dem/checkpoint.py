@@ -18,11 +18,15 @@ are summed in another order: differences of 1e-7 appear within 50 steps). The ru
 therefore reads every checkpoint back right after writing it, so an uninterrupted run and
 a resumed one go through the same states and give the same curves bit for bit.
 """
+import contextlib
 import glob
 import hashlib
 import json
 import os
+import signal
+import threading
 from dataclasses import dataclass
+from typing import Iterator
 
 from ..io import atomic
 
@@ -115,8 +119,47 @@ def write_and_reload(folder: str, key: dict, records: dict, snapshots: dict, sta
     folder, key, records, snapshots, state
         As :func:`write`.
     """
+    with ctrl_c_deferred():
+        load(write(folder, key, records, snapshots, state))
+
+
+@contextlib.contextmanager
+def ctrl_c_deferred() -> Iterator[None]:
+    """Context manager: Ctrl-C (SIGINT) inside the block takes effect when it ends.
+
+    ``O.save`` and ``O.load`` run Python code from YADE's C++ (the labelled engines): a
+    KeyboardInterrupt raised there is printed by YADE as a traceback and comes back as a
+    RuntimeError. Deferred, it is raised as a plain KeyboardInterrupt right after the block,
+    with the scene whole. Outside the main thread (where signals cannot be handled) the
+    block runs as it is.
+
+    Yields
+    ------
+    None
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    caught = []
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: caught.append(signum))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    if caught:
+        raise KeyboardInterrupt
+
+
+def load(scene_file: str) -> None:
+    """``O.load`` of a checkpoint's scene, Ctrl-C deferred (:func:`ctrl_c_deferred`).
+
+    Parameters
+    ----------
+    scene_file : str
+    """
     from yade import O
-    O.load(write(folder, key, records, snapshots, state))
+    with ctrl_c_deferred():
+        O.load(scene_file)
 
 
 @dataclass

@@ -232,7 +232,7 @@ def prepare(prep: PrepInputs, progress=None, checkpoint_dir: str = None, checkpo
     key = dict(asdict(prep), what="sample preparation", scene_layout=checkpoint.scene_layout())
     saved = checkpoint.latest(checkpoint_dir, key) if checkpoint_dir else None
     if saved is not None:
-        O.load(saved.scene_file)
+        checkpoint.load(saved.scene_file)
         state = saved.state
         state["unit_t0"] = time.time()
         if progress:

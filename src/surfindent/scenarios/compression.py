@@ -127,7 +127,7 @@ class Compression:
             plane.state.vel = (0, 0, -self.state["speed"])
             self._register_hooks()
             return
-        O.load(saved.scene_file)
+        checkpoint.load(saved.scene_file)
         self.rec, self.snaps, self.state = saved.records, saved.snapshots, saved.state
         self.resumed_from = O.iter
         self._register_hooks()

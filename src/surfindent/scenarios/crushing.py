@@ -106,7 +106,7 @@ class Crushing:
             self._register_hooks()
             self._set_speed(self.inputs.approach_speed)
             return
-        O.load(saved.scene_file)
+        checkpoint.load(saved.scene_file)
         self.rec, self.state = saved.records, saved.state
         self.breakage.load_state_dict(saved.snapshots["breakage"])
         self.resumed_from = O.iter
