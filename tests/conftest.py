@@ -21,15 +21,18 @@ YADE_LOADED = False
 if os.path.isdir(locate.lib_dir(PREFIX)):
     # the tests' own process runs YADE on every core (the engine tests check its OpenMP
     # loop); OpenMP reads the count when YADE loads, and the scripts the tests start must
-    # not inherit it: they keep their own default of one thread
-    _threads = os.environ.get("OMP_NUM_THREADS")
-    os.environ["OMP_NUM_THREADS"] = str(os.cpu_count() or 1)
+    # not inherit it: they keep their own default of one thread. Waiting threads sleep
+    # (OMP_WAIT_POLICY=PASSIVE) rather than spin, or a busy machine (two suites, a long
+    # run beside) makes every parallel loop of the tests crawl.
+    saved = {k: os.environ.get(k) for k in ("OMP_NUM_THREADS", "OMP_WAIT_POLICY")}
+    os.environ.update(OMP_NUM_THREADS=str(os.cpu_count() or 1), OMP_WAIT_POLICY="PASSIVE")
     locate.ensure_importable(PREFIX)
     import yade  # noqa: E402,F401  (loads the plugins under the prefix)
-    if _threads is None:
-        del os.environ["OMP_NUM_THREADS"]
-    else:
-        os.environ["OMP_NUM_THREADS"] = _threads
+    for k, v in saved.items():
+        if v is None:
+            del os.environ[k]
+        else:
+            os.environ[k] = v
     YADE_LOADED = True
 
 
