@@ -41,6 +41,14 @@ def interrupted(name: str) -> int:
     where = f" at step {step}" if step >= 0 else ""
     print(f"\n{name}: interrupted{where}; run the same command to resume (runs with checkpoints go on from the "
           "last one, the others start again)", file=sys.stderr)
+    if step >= 0:
+        # Ctrl-C may have been taken while YADE's simulation thread was running (O.run's
+        # wait gives way to signals): the normal exit would wait for that thread, which
+        # waits for the Python lock. Every file is written atomically, so nothing is lost
+        # by leaving at once.
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(130)
     return 130
 
 
