@@ -197,6 +197,11 @@ def test_figures_regenerate_from_the_run_files(tmp_path, whole_run_file):
         done = subprocess.run(["/usr/bin/python3", script, what, "--preset", "test", "--runs-dir", str(runs),
                                "--out-dir", str(out)], check=True, capture_output=True, text=True)
     assert "fig9: no elastic runs yet" in done.stdout
+    from surfindent.reports.compression_figures import compression_run, moving_points
+    compression_run(whole_run_file, str(tmp_path / "run.png"))      # the --plot figure of one run
+    assert (tmp_path / "run.png").stat().st_size > 10_000
+    assert list(moving_points(np.array([2e-3, 2e-3, 3e-4]))) == [True, True, False]
+    assert list(moving_points(np.array([2e-3, 2e-3, 1.9e-3]))) == [True, True, True]
     assert (out / "fig10_test.png").stat().st_size > 10_000
     with open(out / "compression_test_runs.csv") as f:
         rows = list(csv.DictReader(f))

@@ -34,10 +34,11 @@ def label(run: dict) -> str:
 
 
 def moving_points(inertial_number) -> np.ndarray:
-    """Mask of the records where the plane moves: all but a trailing record with I = 0.
+    """Mask of the records where the plane moves: all but a last record taken as it stops.
 
-    The last record is taken after the plane has stopped at the end of the path; its
-    inertial number 0 is the stop, not the loading, and would show as a drop to zero.
+    The last record is taken when the plane stops at the end of the path; its inertial
+    number (0, or a fraction of the one before) is the stop, not the loading, and would
+    show as a drop at the end of the curve. It is left out when below half the one before.
 
     Parameters
     ----------
@@ -48,7 +49,7 @@ def moving_points(inertial_number) -> np.ndarray:
     numpy.ndarray of bool
     """
     keep = np.ones(len(inertial_number), dtype=bool)
-    if len(keep) > 1 and inertial_number[-1] == 0 and inertial_number[-2] != 0:
+    if len(keep) > 1 and inertial_number[-1] < 0.5 * inertial_number[-2]:
         keep[-1] = False
     return keep
 
@@ -121,10 +122,10 @@ def compression_run(h5_path: str, png_path: str) -> None:
                               label=f"{key.replace('_', '-')} {q}")
         ax[0, 3].set_xlabel("loading path [mm]")
         ax[0, 3].set_ylabel("overlap / smaller radius [-]")
-        ax[0, 3].legend(fontsize="small")
         twin = ax[0, 3].twinx()
-        twin.plot(stats["path"] * 1e3, stats["solid_fraction"], color="k", lw=0.8)
+        twin.plot(stats["path"] * 1e3, stats["solid_fraction"], color="k", lw=0.8, label="solid fraction (right)")
         twin.set_ylabel("solid fraction [-]")
+        ax[0, 3].legend(handles=ax[0, 3].get_lines() + twin.get_lines(), fontsize="small")
     else:
         _not_recorded(ax[0, 3], "overlap ratios")
     if len(snaps["path"]):
@@ -142,7 +143,7 @@ def compression_run(h5_path: str, png_path: str) -> None:
         depth = snaps["depth"][last] * 1e6
         if depth.size and run["inputs"]["mode"] == "plastic":
             sc = ax[1, 2].scatter(run["grid"]["x"] * 1e3, run["grid"]["y"] * 1e3, c=depth, s=8, cmap="viridis")
-            box = run["inputs"]["box"] * 1e3
+            box = run["inputs"]["sample_box"] * 1e3
             ax[1, 2].add_patch(Rectangle((0, 0), box, box, fill=False, ec="tab:red", lw=1.5, label="sample box"))
             ax[1, 2].legend(loc="upper right", fontsize="small")
             ax[1, 2].set_title(f"plastic depth, max {depth.max():.1f} µm", fontsize="medium")
