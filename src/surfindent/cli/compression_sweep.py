@@ -1,6 +1,6 @@
 """``scripts/compression_sweep.py``: compression runs on the 12 grids and the plane, as parallel YADE processes.
 
-Each run is one ``yade -n -x scripts/compression.py`` process writing
+Each run is one ``scripts/compression.py`` process writing
 DIR/<sand>_<preset>_<grid>_<mode>.h5; complete files are skipped
 (:mod:`surfindent.sweeps.process_pool`). Make the sample first (scripts/make_sample.py) so
 that parallel runs do not race to make it.

@@ -3,7 +3,8 @@
 GB and AT grains, rigid plates and indentable ones at H = 2.5 and 6 GPa, wet; a dry GB run;
 the GB run at 2.5 GPa with the load +-20 % and at half the approach speed
 (:data:`surfindent.sweeps.paper_sweeps.CRUSHING_RUNS`). Each run is one
-``yade -n -x scripts/crushing.py`` process writing DIR/<run>.h5; complete files are skipped,
+``scripts/crushing.py`` process (:mod:`surfindent.sweeps.process_pool`) writing
+DIR/<run>.h5; complete files are skipped,
 and a killed run resumes from its checkpoint.
 """
 import os

@@ -181,9 +181,8 @@ def write_results(path: str, datasets: dict, inputs: dict, units: dict = None, g
 
     def put(where, name, data, full):
         data = np.asarray(data)
-        text = data.dtype.kind in "SUO"
         where.create_dataset(name, data=data).attrs["units"] = \
-            units.get(full) or units.get(name) or file_unit(name, "" if text else 0.0)
+            units.get(full) or units.get(name) or file_unit(name, numeric=data.dtype.kind not in "SUO")
 
     with new_file(path) as f:
         for name, data in datasets.items():
@@ -196,7 +195,7 @@ def write_results(path: str, datasets: dict, inputs: dict, units: dict = None, g
         u = f.create_group("input_units")
         for k, v in inputs.items():
             g.attrs[k] = encode_attr(v)
-            u.attrs[k] = file_unit(k, v)
+            u.attrs[k] = file_unit(k, numeric=not (v is None or isinstance(v, (str, bool))))
         g = f.create_group("versions")
         for k, v in versions().items():
             g.attrs[k] = v

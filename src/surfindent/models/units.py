@@ -206,15 +206,15 @@ FILE_UNITS = {
 }
 
 
-def file_unit(name: str, value=None) -> str:
+def file_unit(name: str, numeric: bool = True) -> str:
     """The unit of a stored quantity, by its name (the last part of a dataset's path).
 
     Parameters
     ----------
     name : str
         Dataset name or input key; ``"snapshots/depth"`` is looked up as ``"depth"``.
-    value : optional
-        The value: text and flags have no unit ("-").
+    numeric : bool, optional
+        False for text, flags and None, which have no unit ("-").
 
     Returns
     -------
@@ -224,6 +224,4 @@ def file_unit(name: str, value=None) -> str:
     leaf = name.rsplit("/", 1)[-1]
     if leaf in FILE_UNITS:
         return FILE_UNITS[leaf]
-    if isinstance(value, (str, bool)) or value is None:
-        return "-"
-    return "unknown"
+    return "unknown" if numeric else "-"
