@@ -28,7 +28,7 @@ import numpy as np
 from ..dem import checkpoint, hooks
 from ..dem.breakage import GrainBreakage
 from ..dem.contacts import load_between, sphere_overlap_ratios, touching_pairs
-from ..dem.engines import find_engine
+from ..dem.engines import find_engine, skip_unused_rotations
 from ..models import clusters
 from ..models.breakage import FRAGMENT_DT_RATIO
 from .crushing_scene import CrushingInputs, build, inputs_dict
@@ -107,6 +107,7 @@ class Crushing:
             self._set_speed(self.inputs.approach_speed)
             return
         checkpoint.load(saved.scene_file)
+        skip_unused_rotations()          # checkpoints written before it was part of the engines
         self.rec, self.state = saved.records, saved.state
         self.breakage.load_state_dict(saved.snapshots["breakage"])
         self.resumed_from = O.iter
