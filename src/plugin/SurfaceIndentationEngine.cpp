@@ -8,9 +8,11 @@
 #include <core/Scene.hpp>
 #include <core/State.hpp>
 #include <core/TimeStepper.hpp>
+#include <pkg/common/NormShearPhys.hpp>
 #include <pkg/common/Sphere.hpp>
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 namespace yade {
@@ -32,6 +34,20 @@ namespace {
 	}
 
 	bool isMotion(int m) { return m == SurfaceIndentationEngine::MOTION_VELOCITY || m == SurfaceIndentationEngine::MOTION_POSITION; }
+	bool isRule(int r) { return r == SurfaceIndentationEngine::RULE_ADAPTED || r == SurfaceIndentationEngine::RULE_ORIGINAL; }
+	bool isLateralCoefficient(Real mu) { return mu > 0; } // inf allowed (no lateral flow), NaN refused
+
+	// Capozza & Hanley's lateral flow displacement: the depth below the undisplaced surface that
+	// the contact edge, at sqrt(2rh - h²) from the indenter's axis, reaches when the indenter
+	// advances by delta; 0 when nothing is reached (h <= 0, delta <= 0)
+	Real lateralFlowDepth(Real r, Real h, Real delta)
+	{
+		if (!(h > 0) || !(delta > 0)) return 0;
+		const Real edge = math::sqrt(std::max(Real(0), 2 * r * h - h * h));
+		const Real arg  = (r - h) * (r - h) + 2 * edge * delta - delta * delta;
+		if (!(arg > 0)) return 0;
+		return std::max(Real(0), h - r + math::sqrt(arg));
+	}
 } // namespace
 
 // Explicit bad values fail as soon as they are given (keyword construction, O.load);
@@ -44,6 +60,9 @@ void SurfaceIndentationEngine::postLoad(SurfaceIndentationEngine&)
 		throw badInput("areaPerSphere must be a finite value > 0 [m²], got " + std::to_string(areaPerSphere));
 	if (!isAxisUnitVector(normal)) throw badInput("normal must be a unit vector along a coordinate axis, e.g. (0,0,-1) or (0,0,1)");
 	if (!isMotion(motion)) throw badInput("motion must be 0 (velocity) or 1 (position), got " + std::to_string(motion));
+	if (!isRule(rule)) throw badInput("rule must be 0 (adapted) or 1 (original), got " + std::to_string(rule));
+	if (!isLateralCoefficient(lateralCoefficient))
+		throw badInput("lateralCoefficient must be > 0 (inf: no lateral flow), got " + std::to_string(lateralCoefficient));
 	if (plasticDisp.size() != ids.size()) resetState();
 }
 
@@ -54,6 +73,8 @@ void SurfaceIndentationEngine::checkScalars() const
 	if (!isAxisUnitVector(normal)) throw badInput("normal must be a unit vector along a coordinate axis, e.g. (0,0,-1) or (0,0,1)");
 	if (!plateVelocity.allFinite()) throw badInput("plateVelocity must be finite [m/s]");
 	if (!isMotion(motion)) throw badInput("motion must be 0 (velocity) or 1 (position)");
+	if (!isRule(rule)) throw badInput("rule must be 0 (adapted) or 1 (original)");
+	if (!isLateralCoefficient(lateralCoefficient)) throw badInput("lateralCoefficient must be > 0 (inf: no lateral flow)");
 }
 
 // An id must name a body that exists or existed (a deleted body's slot is tolerated and
@@ -80,6 +101,7 @@ void SurfaceIndentationEngine::resetState()
 {
 	plasticDisp.assign(ids.size(), 0);
 	yieldFlags.assign(ids.size(), 0);
+	lateralFlags.assign(ids.size(), 0);
 	load.assign(ids.size(), 0);
 	flowSpeed.assign(ids.size(), 0);
 	numYielding       = 0;
@@ -162,6 +184,57 @@ bool SurfaceIndentationEngine::colliderRanThisStep() const
 	return false;
 }
 
+// Original rule (Capozza & Hanley 2022) for sphere k with normal load fn: sets its yield and
+// lateral flags and returns its flow speed along the normal (displacement / dt); fastest is
+// the fastest approach speed of its partners (as in the adapted rule). The geometry is that
+// of the partner pressing hardest along the normal (the rule's single indenter).
+Real SurfaceIndentationEngine::originalRuleFlow(long k, const shared_ptr<Body>& b, Real fn, Real threshold, Real dt, Real& fastest)
+{
+	const BodyContainer& bodies = *scene->bodies;
+	const Body::id_t     id     = b->getId();
+	fastest                     = 0;
+	Real               pressing = -std::numeric_limits<Real>::infinity();
+	shared_ptr<Body>   indenter;
+	for (const auto& idIntr : b->intrs) {
+		const shared_ptr<Interaction>& I = idIntr.second;
+		if (!I->isReal() || !bodies.exists(idIntr.first)) continue;
+		const shared_ptr<Body>& other = bodies[idIntr.first];
+		const Real              v     = (other->state->vel - plateVelocity).dot(normal);
+		if (v > fastest) fastest = v;
+		const NormShearPhys* phys = dynamic_cast<const NormShearPhys*>(I->phys.get());
+		if (!phys) continue;
+		// force on this sphere: YADE's laws apply -(Fn + Fs) to id1 and +(Fn + Fs) to id2
+		const Real push = (I->getId1() == id ? -1 : 1) * (phys->normalForce + phys->shearForce).dot(normal);
+		if (push > pressing) {
+			pressing = push;
+			indenter = other;
+		}
+	}
+	Real areaFactor = 1, delta = 0, r = 0, h = 0;
+	const Sphere* partner = indenter ? dynamic_cast<const Sphere*>(indenter->shape.get()) : nullptr;
+	if (partner) {
+		r                      = static_cast<const Sphere*>(b->shape.get())->radius + partner->radius;
+		const Vector3r undisp  = b->state->pos - plasticDisp[k] * normal; // the sphere's rigid (plate) position
+		const Vector3r towards = indenter->state->pos - undisp;
+		h                      = r + towards.dot(normal); // r less the centre's height along the outward normal
+		h                      = std::min(std::max(h, Real(0)), r * (1 - 1e-9));
+		areaFactor             = r / (r - h);
+		Vector3r vPlane        = indenter->state->vel - plateVelocity;
+		vPlane -= vPlane.dot(normal) * normal;
+		Vector3r away = -towards; // from the indenter's axis to the sphere, in the plane
+		away -= away.dot(normal) * normal;
+		if (vPlane.dot(away) > 0) delta = vPlane.norm() * dt;
+	}
+	const Vector3r f        = scene->forces.getForce(id);
+	const Real     tangent  = (f - f.dot(normal) * normal).norm();
+	const bool     vertical = fn > areaFactor * threshold;
+	const bool     lateral  = delta > 0 && tangent > areaFactor * lateralCoefficient * threshold;
+	yieldFlags[k]           = vertical || lateral ? 1 : 0;
+	lateralFlags[k]         = lateral ? 1 : 0;
+	const Real dz           = (vertical ? fastest * dt : 0) + (lateral ? lateralFlowDepth(r, h, delta) : 0);
+	return dt > 0 ? dz / dt : 0;
+}
+
 void SurfaceIndentationEngine::action()
 {
 	checkScalars();
@@ -184,6 +257,8 @@ void SurfaceIndentationEngine::action()
 	scene->forces.sync();
 
 	const long n = (long)ids.size();
+	const bool original = rule == RULE_ORIGINAL;
+	if (lateralFlags.size() != ids.size()) lateralFlags.assign(ids.size(), 0);
 	if (!(plateVelocity == appliedPlateVelocity)) { // first step, after O.load or new ids, or changed by the user
 		for (const int id : ids)
 			if (bodies.exists(id)) bodies[id]->state->vel = plateVelocity;
@@ -199,8 +274,9 @@ void SurfaceIndentationEngine::action()
 		if (correctDt && flowSpeed[k] != 0) accountDtChange(k, dt, work);
 		const Body::id_t id = ids[k];
 		if (!bodies.exists(id)) {
-			yieldFlags[k] = 0;
-			load[k]       = 0;
+			yieldFlags[k]   = 0;
+			lateralFlags[k] = 0;
+			load[k]         = 0;
 			flowSpeed[k]  = 0;
 			sumDisp += plasticDisp[k];
 			continue;
@@ -208,14 +284,19 @@ void SurfaceIndentationEngine::action()
 		const bool movedLastStep = flowSpeed[k] != 0 || yieldFlags[k];
 		const Real f             = scene->forces.getForce(id).dot(normal);
 		load[k]                  = f;
-		yieldFlags[k]            = (f > threshold) ? 1 : 0;
 		Real flowed              = 0; // plastic flow speed along the inward normal
+		Real fastest             = 0;
+		if (original) flowed = originalRuleFlow(k, bodies[id], f, threshold, dt, fastest);
+		else
+			yieldFlags[k] = (f > threshold) ? 1 : 0;
 		if (yieldFlags[k]) {
 			nYield++;
-			for (const auto& idIntr : bodies[id]->intrs) { // fastest approaching partner
-				if (!idIntr.second->isReal() || !bodies.exists(idIntr.first)) continue;
-				const Real v = (bodies[idIntr.first]->state->vel - plateVelocity).dot(normal);
-				if (v > flowed) flowed = v;
+			if (!original) {
+				for (const auto& idIntr : bodies[id]->intrs) { // fastest approaching partner
+					if (!idIntr.second->isReal() || !bodies.exists(idIntr.first)) continue;
+					const Real v = (bodies[idIntr.first]->state->vel - plateVelocity).dot(normal);
+					if (v > flowed) flowed = v;
+				}
 			}
 			const Real dz = dt * flowed;
 			plasticDisp[k] += dz;

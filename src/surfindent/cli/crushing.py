@@ -43,6 +43,7 @@ def parse(argv: list) -> tuple:
     options.add_quantity(ap, "load-factor", defaults.load_factor)
     options.add_quantity(ap, "approach-speed", defaults.approach_speed)
     options.add_quantity(ap, "cohesion", defaults.cohesion / 1e6)
+    options.add_quantity(ap, "density-scaling", defaults.density_scaling)
     ap.add_argument("--hold-steps", type=int, default=defaults.hold_steps,
                     help=f"steps held at the target load (default {defaults.hold_steps})")
     ap.add_argument("--seed", type=int, default=defaults.seed, help=f"of the strengths (default {defaults.seed})")
@@ -65,7 +66,7 @@ def parse(argv: list) -> tuple:
                                          approach_speed=args.approach_speed, cohesion=args.cohesion,
                                          hold_steps=args.hold_steps, seed=args.seed, rs=args.rs, ov=args.ov,
                                          grid_convention=args.grid_convention, implementation=args.implementation,
-                                         motion=args.motion)
+                                         motion=args.motion, density_scaling=args.density_scaling)
     except ValueError as e:
         ap.error(str(e))
     if args.out is None:
@@ -88,11 +89,12 @@ def run_name(inputs: crushing.CrushingInputs) -> str:
     Returns
     -------
     str
-        ``<sand>_<preset>_<plates>[_H<GPa>]_<wet|dry>[_load<factor>]``.
+        ``<sand>_<preset>_<plates>[_H<GPa>]_<wet|dry>[_load<factor>][_mass<density scaling>]``.
     """
     plates = "rigid" if inputs.plates == "rigid" else f"H{inputs.hardness / 1e9:g}"
     load = "" if inputs.load_factor == 1 else f"_load{inputs.load_factor:g}"
-    return f"{inputs.sand}_{inputs.preset}_{plates}_{'wet' if inputs.wet else 'dry'}{load}"
+    mass = "" if inputs.density_scaling == 1 else f"_mass{inputs.density_scaling:g}"
+    return f"{inputs.sand}_{inputs.preset}_{plates}_{'wet' if inputs.wet else 'dry'}{load}{mass}"
 
 
 def progress_line(p: dict, target: float) -> str:

@@ -33,11 +33,12 @@ def main(argv: list) -> int:
                                                                               "(default out/crushing)")
     ap.add_argument("--only", nargs="+", default=None,
                     help="run only these runs (names, e.g. GB_full_H2.5_wet; default all)")
+    options.add_quantity(ap, "density-scaling", 1.0)
     ap.add_argument("--dry-run", action="store_true", help="list the runs to do, run nothing")
     args = ap.parse_args(argv)
     if args.jobs < 1:
         ap.error("--jobs must be >= 1")
-    jobs = paper_sweeps.crushing_jobs(args.preset, args.runs_dir)
+    jobs = paper_sweeps.crushing_jobs(args.preset, args.runs_dir, density_scaling=args.density_scaling)
     if args.only:
         unknown = set(args.only) - {j.name for j in jobs}
         if unknown:

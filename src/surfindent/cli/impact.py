@@ -11,7 +11,7 @@ from ..paths import OUT
 from ..scenarios import impact
 from . import options, outputs
 
-CURVES = ("time", "displacement", "force", "indentation_volume", "yield_area", "velocity")
+CURVES = ("time", "displacement", "force", "indentation_volume", "yield_area", "velocity", "velocity_x")
 
 
 def parse(argv: list) -> tuple:
@@ -33,7 +33,9 @@ def parse(argv: list) -> tuple:
     ap.add_argument("--elastic", action="store_true", help="rigid grid: no plastic flow")
     ap.add_argument("--plane", action="store_true", help="smooth (Hertzian) plane instead of a grid")
     options.add_quantity(ap, "dt-safety", 0.3, help="time step as a fraction of YADE's PWaveTimeStep, in (0, 1]")
+    options.add_quantity(ap, "angle", 0.0)
     options.add_rule(ap)
+    options.add_flow_rule(ap)
     options.add_quiet(ap)
     options.add_threads(ap)
     outputs.add_output(ap, os.path.join(OUT, "impact.h5"))
@@ -43,7 +45,8 @@ def parse(argv: list) -> tuple:
         inputs = impact.ImpactInputs(rs=args.rs, ov=args.ov, velocity=args.velocity, hardness=args.hardness,
                                      indenter_radius=args.radius, elastic=args.elastic, plane=args.plane,
                                      dt_safety=args.dt_safety, implementation=args.implementation,
-                                     motion=args.motion, grid_convention=args.grid_convention)
+                                     motion=args.motion, grid_convention=args.grid_convention, rule=args.rule,
+                                     lateral_coefficient=args.lateral_coefficient, angle=args.angle)
     except ValueError as e:
         ap.error(str(e))
     outputs.check_output(ap, args.out, args.force)
@@ -80,13 +83,20 @@ def main(argv: list) -> int:
                   groups={"grid": dict(x=result["x"], y=result["y"], depth=result["final_depth"])},
                   scalars=dict(dt=result["dt"], steps=result["steps"], wall_time_s=wall,
                                area_per_sphere=result["area_per_sphere"], n_spheres=result["n_spheres"],
-                               plastic_work=result["plastic_work"]))
+                               plastic_work=result["plastic_work"],
+                               **{k: result[k] for k in impact.MEASURES}))
     print(f"{result['n_spheres']} grid spheres, {result['steps']} steps of {result['dt']:.3g} s, {wall:.1f} s wall")
     print(f"max force {result['force'].max():.4g} N, max displacement {result['displacement'].max() * 1e3:.4f} mm")
+    if inputs.angle:
+        c = result
+        print(f"crater {c['crater_length'] * 1e3:.3f} mm long, {c['crater_width'] * 1e3:.3f} mm wide, "
+              f"{c['crater_depth'] * 1e3:.4f} mm deep; rebound {result['rebound_speed']:.3g} m/s at "
+              f"{result['rebound_angle']:.1f} deg from the normal")
     if theory is not None:
         iv = result["indentation_volume"][-1]
+        eq = "eq. 10" if not inputs.angle else "eq. 10 with V_n"
         if iv > 0:
-            print(f"I_V = {iv * 1e9:.4f} mm³, eq. 10: {theory * 1e9:.4f} mm³ ({(iv / theory - 1) * 100:+.1f} %)")
+            print(f"I_V = {iv * 1e9:.4f} mm³, {eq}: {theory * 1e9:.4f} mm³ ({(iv / theory - 1) * 100:+.1f} %)")
         else:
             print(f"I_V = 0 mm³: no grid sphere yielded (eq. 10, which assumes they do: {theory * 1e9:.4g} mm³)")
     if args.plot:

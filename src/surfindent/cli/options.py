@@ -12,7 +12,7 @@ import argparse
 import os
 import sys
 
-from ..dem.reference_rule import DEFAULT_MOTION, MOTIONS
+from ..dem.reference_rule import DEFAULT_LATERAL_COEFFICIENT, DEFAULT_MOTION, DEFAULT_RULE, MOTIONS, RULES
 from ..dem.surface import IMPLEMENTATIONS
 from ..models.grid import CONVENTIONS
 from ..models.units import quantity
@@ -110,6 +110,19 @@ def add_rule(ap) -> None:
     ap.add_argument("--motion", choices=MOTIONS, default=DEFAULT_MOTION,
                     help=f"yielding spheres move by their velocity or by a position update (the paper's); "
                          f"default {DEFAULT_MOTION}")
+
+
+def add_flow_rule(ap) -> None:
+    """``--rule adapted|original`` and ``--lateral-coefficient`` (the original rule's mu_a).
+
+    Parameters
+    ----------
+    ap : argparse.ArgumentParser
+    """
+    ap.add_argument("--rule", choices=RULES, default=DEFAULT_RULE,
+                    help="flow rule: the paper's adapted one (default) or Capozza & Hanley's original one "
+                         "(lateral flow, area growth)")
+    add_quantity(ap, "lateral-coefficient", DEFAULT_LATERAL_COEFFICIENT)
 
 
 def add_quiet(ap) -> None:

@@ -10,21 +10,60 @@ Sign convention: ``normal`` is the inward unit normal of the surface ((0,0,-1) f
 plate with its free face up). The load of a sphere is its total force projected on it
 (positive when pressed into the surface); displacements are positive inward.
 
+Rules, as the engine's ``rule``: "adapted" (the paper's eqs. 7-9) or "original" (Capozza &
+Hanley 2022, spec section 3: vertical and lateral flow, area growth; the geometry of the
+partner pressing hardest, as the engine's documentation says; :func:`lateral_flow_depth`).
+
 Motion of a yielding sphere, as the engine's ``motion``: "position" (the paper's position
 update: displaced by dt * flow speed, velocity = the plate's) or "velocity" (velocity =
 plate + flow speed, integrated by NewtonIntegrator; if a TimeStepper runs between the rule
 and NewtonIntegrator, the displacement recorded with the old dt is corrected at the next
 step, so that the recorded displacement is the actual one).
 """
+import math
+
 import numpy as np
 
 MOTIONS = ("velocity", "position")
 DEFAULT_MOTION = "velocity"     # the project's default (README: "Motion of yielding spheres")
-STATE = ("plastic_disp", "yield_flags", "load", "flow_speed", "flow_dt", "num_yielding", "indentation_volume",
-         "yield_area", "plastic_work")
+RULES = ("adapted", "original")
+DEFAULT_RULE = "adapted"
+# mu_a: the shear flow stress k = sigma_y / sqrt(3) (von Mises) over H = 3 sigma_y (Tabor)
+DEFAULT_LATERAL_COEFFICIENT = 1 / (3 * math.sqrt(3))
+STATE = ("plastic_disp", "yield_flags", "lateral_flags", "load", "flow_speed", "flow_dt", "num_yielding",
+         "indentation_volume", "yield_area", "plastic_work")
 
 
-def check_inputs(hardness: float, area_per_sphere: float, normal) -> None:
+def lateral_flow_depth(r: float, h: float, delta: float) -> float:
+    """Capozza & Hanley's lateral flow displacement d_zl (spec section 3).
+
+    The depth below the undisplaced surface that the contact edge, at sqrt(2rh - h²) from
+    the indenter's axis, reaches under the indenter when it advances by delta:
+    d_zl = h - r + sqrt((r - h)² + 2 sqrt(2rh - h²) delta - delta²).
+
+    Parameters
+    ----------
+    r : float
+        r_s + R_p [m].
+    h : float
+        Indentation depth [m], 0 <= h < r.
+    delta : float
+        In-plane advance of the indenter in the step [m].
+
+    Returns
+    -------
+    float
+        d_zl >= 0 [m]; 0 when h <= 0 or delta <= 0 (nothing is reached).
+    """
+    if not (h > 0 and delta > 0):
+        return 0.0
+    edge = math.sqrt(max(0.0, 2 * r * h - h * h))
+    arg = (r - h) * (r - h) + 2 * edge * delta - delta * delta
+    return max(0.0, h - r + math.sqrt(arg)) if arg > 0 else 0.0
+
+
+def check_inputs(hardness: float, area_per_sphere: float, normal, rule: str = DEFAULT_RULE,
+                 lateral_coefficient: float = DEFAULT_LATERAL_COEFFICIENT) -> None:
     """Refuse the inputs the C++ engine also refuses.
 
     Parameters
@@ -35,6 +74,10 @@ def check_inputs(hardness: float, area_per_sphere: float, normal) -> None:
         a_s [m²], finite and > 0.
     normal : 3 floats
         Inward unit normal along a coordinate axis.
+    rule : str, optional
+        One of :data:`RULES`.
+    lateral_coefficient : float, optional
+        mu_a, > 0 (inf allowed).
 
     Raises
     ------
@@ -48,6 +91,10 @@ def check_inputs(hardness: float, area_per_sphere: float, normal) -> None:
     n = np.asarray(normal, dtype=float)
     if n.shape != (3,) or sorted(np.abs(n)) != [0.0, 0.0, 1.0]:
         raise ValueError(f"normal must be a unit vector along a coordinate axis, got {tuple(normal)}")
+    if rule not in RULES:
+        raise ValueError(f"rule must be one of {RULES}, got {rule!r}")
+    if not lateral_coefficient > 0:
+        raise ValueError(f"lateral_coefficient must be > 0 (inf: no lateral flow), got {lateral_coefficient}")
 
 
 class ReferenceRule:
@@ -68,6 +115,9 @@ class ReferenceRule:
         Rigid velocity of the whole plate [m/s]; approach speeds are relative to it.
     motion : {"velocity", "position"}, optional
         How a yielding sphere moves (module doc).
+    rule : {"adapted", "original"}, optional
+    lateral_coefficient : float, optional
+        mu_a of the original rule, > 0 (inf: no lateral flow).
 
     Attributes
     ----------
@@ -75,6 +125,8 @@ class ReferenceRule:
         Per id, displacement into the surface since the start, >= 0 [m].
     yield_flags : numpy.ndarray of int
         Per id, 1 if it yielded in the last step.
+    lateral_flags : numpy.ndarray of int
+        Per id, 1 if it flowed laterally in the last step (original rule).
     load : numpy.ndarray
         Per id, inward load in the last step [N].
     flow_speed : numpy.ndarray
@@ -91,11 +143,14 @@ class ReferenceRule:
     """
 
     def __init__(self, ids, hardness, area_per_sphere, normal=(0, 0, -1), label="surface",
-                 plate_velocity=(0.0, 0.0, 0.0), motion=DEFAULT_MOTION):
-        check_inputs(hardness, area_per_sphere, normal)
+                 plate_velocity=(0.0, 0.0, 0.0), motion=DEFAULT_MOTION, rule=DEFAULT_RULE,
+                 lateral_coefficient=DEFAULT_LATERAL_COEFFICIENT):
+        check_inputs(hardness, area_per_sphere, normal, rule, lateral_coefficient)
         if motion not in MOTIONS:
             raise ValueError(f"motion must be one of {MOTIONS}, got {motion!r}")
         self.motion = motion
+        self.rule = rule
+        self.lateral_coefficient = float(lateral_coefficient)
         self.ids = [int(i) for i in ids]
         self.hardness = float(hardness)
         self.area_per_sphere = float(area_per_sphere)
@@ -105,6 +160,7 @@ class ReferenceRule:
         n = len(self.ids)
         self.plastic_disp = np.zeros(n)
         self.yield_flags = np.zeros(n, dtype=int)
+        self.lateral_flags = np.zeros(n, dtype=int)
         self.load = np.zeros(n)
         self.flow_speed = np.zeros(n)
         self.flow_dt = None
@@ -143,6 +199,43 @@ class ReferenceRule:
                     return True
         return False
 
+    def _original_flow(self, k, b, fn, threshold, dt, n, plate) -> float:
+        """The original rule for sphere k (body b, normal load fn): sets its flags, returns its
+        flow speed along the normal (displacement / dt)."""
+        from yade import O
+        i = self.ids[k]
+        fastest, pressing, indenter = 0.0, -math.inf, None
+        for intr in O.interactions.withBody(i):
+            other = O.bodies[intr.id2 if intr.id1 == i else intr.id1]
+            if other is None:
+                continue
+            fastest = max(fastest, (other.state.vel - plate).dot(n))
+            # force on b: -(Fn + Fs) on id1, +(Fn + Fs) on id2
+            push = (-1 if intr.id1 == i else 1) * (intr.phys.normalForce + intr.phys.shearForce).dot(n)
+            if push > pressing:
+                pressing, indenter = push, other
+        area_factor, delta, r, h = 1.0, 0.0, 0.0, 0.0
+        if indenter is not None and indenter.shape.__class__.__name__ == "Sphere":
+            r = b.shape.radius + indenter.shape.radius
+            undisplaced = b.state.pos - self.plastic_disp[k] * n
+            towards = indenter.state.pos - undisplaced
+            h = min(max(r + towards.dot(n), 0.0), r * (1 - 1e-9))
+            area_factor = r / (r - h)
+            v_plane = indenter.state.vel - plate
+            v_plane = v_plane - v_plane.dot(n) * n
+            away = -towards
+            away = away - away.dot(n) * n
+            if v_plane.dot(away) > 0:
+                delta = v_plane.norm() * dt
+        f = O.forces.f(i)
+        tangent = (f - f.dot(n) * n).norm()
+        vertical = fn > area_factor * threshold
+        lateral = delta > 0 and tangent > area_factor * self.lateral_coefficient * threshold
+        self.yield_flags[k] = int(vertical or lateral)
+        self.lateral_flags[k] = int(lateral)
+        dz = (fastest * dt if vertical else 0.0) + (lateral_flow_depth(r, h, delta) if lateral else 0.0)
+        return dz / dt if dt > 0 else 0.0
+
     def step(self) -> None:
         """Apply the rule once, for the current step's forces (YADE's O).
 
@@ -170,19 +263,24 @@ class ReferenceRule:
             b = O.bodies[i]
             if b is None:
                 self.yield_flags[k] = 0
+                self.lateral_flags[k] = 0
                 self.load[k] = 0.0
                 self.flow_speed[k] = 0.0
                 continue
             f = O.forces.f(i).dot(n)
             self.load[k] = f
-            self.yield_flags[k] = int(f > threshold)
-            flowed = 0.0
+            if self.rule == "original":
+                flowed = self._original_flow(k, b, f, threshold, dt, n, plate)
+            else:
+                self.yield_flags[k] = int(f > threshold)
+                flowed = 0.0
             if self.yield_flags[k]:
                 self.num_yielding += 1
-                for intr in O.interactions.withBody(i):  # real interactions only
-                    other = O.bodies[intr.id2 if intr.id1 == i else intr.id1]
-                    if other is not None:
-                        flowed = max(flowed, (other.state.vel - plate).dot(n))
+                if self.rule == "adapted":
+                    for intr in O.interactions.withBody(i):  # real interactions only
+                        other = O.bodies[intr.id2 if intr.id1 == i else intr.id1]
+                        if other is not None:
+                            flowed = max(flowed, (other.state.vel - plate).dot(n))
                 dz = dt * flowed
                 self.plastic_disp[k] += dz
                 work += f * dz

@@ -16,7 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import hooks
-from .reference_rule import DEFAULT_MOTION, MOTIONS, ReferenceRule, check_inputs
+from .reference_rule import (DEFAULT_LATERAL_COEFFICIENT, DEFAULT_MOTION, DEFAULT_RULE, MOTIONS, RULES, ReferenceRule,
+                             check_inputs)
 
 BOTTOM = (0.0, 0.0, -1.0)  # inward normal of a bottom plate, free face up
 TOP = (0.0, 0.0, 1.0)      # inward normal of a top plate, free face down
@@ -107,6 +108,10 @@ class Surface:
         once (the paper's position update); see the engine's documentation.
     plate_velocity : 3 floats, optional
         Rigid velocity of the plate [m/s] (:attr:`plate_velocity` changes it later).
+    rule : {"adapted", "original"}, optional
+        The paper's rule (default) or Capozza & Hanley's with lateral flow and area growth.
+    lateral_coefficient : float, optional
+        mu_a of the original rule, > 0 (inf: no lateral flow).
 
     Raises
     ------
@@ -125,8 +130,9 @@ class Surface:
     """
 
     def __init__(self, ids, hardness: float, area_per_sphere: float, normal=BOTTOM, label: str = "surface",
-                 implementation: str = "cpp", motion: str = DEFAULT_MOTION, plate_velocity=(0.0, 0.0, 0.0)):
-        check_inputs(hardness, area_per_sphere, normal)
+                 implementation: str = "cpp", motion: str = DEFAULT_MOTION, plate_velocity=(0.0, 0.0, 0.0),
+                 rule: str = DEFAULT_RULE, lateral_coefficient: float = DEFAULT_LATERAL_COEFFICIENT):
+        check_inputs(hardness, area_per_sphere, normal, rule, lateral_coefficient)
         check_rule_options(implementation, motion, "surface")
         plate_velocity = tuple(float(c) for c in plate_velocity)
         if len(plate_velocity) != 3 or not np.all(np.isfinite(plate_velocity)):
@@ -140,6 +146,7 @@ class Surface:
         self.label = label
         self.implementation = implementation
         self.motion = motion
+        self.rule = rule
         self._rule = None
         if implementation == "cpp":
             if not plugin_available():
@@ -148,9 +155,11 @@ class Surface:
             from yade.wrapper import SurfaceIndentationEngine
             self.engine = SurfaceIndentationEngine(ids=list(ids), hardness=hardness, areaPerSphere=area_per_sphere,
                                                    normal=normal, label=label, motion=MOTIONS.index(motion),
-                                                   plateVelocity=plate_velocity)
+                                                   plateVelocity=plate_velocity, rule=RULES.index(rule),
+                                                   lateralCoefficient=lateral_coefficient)
         else:
-            self._rule = ReferenceRule(ids, hardness, area_per_sphere, normal, label, plate_velocity, motion)
+            self._rule = ReferenceRule(ids, hardness, area_per_sphere, normal, label, plate_velocity, motion, rule,
+                                       lateral_coefficient)
             self.engine = hooks.runner(label, self._rule.step)
 
     def reattach(self) -> None:
@@ -215,6 +224,11 @@ class Surface:
     def load(self) -> np.ndarray:
         """Per sphere, inward load in the last step [N]."""
         return np.array(self.engine.load) if self._rule is None else self._rule.load.copy()
+
+    @property
+    def lateral_flags(self) -> np.ndarray:
+        """Per sphere, 1 if it flowed laterally in the last step (original rule)."""
+        return np.array(self.engine.lateralFlags, dtype=int) if self._rule is None else self._rule.lateral_flags.copy()
 
     @property
     def yield_flags(self) -> np.ndarray:

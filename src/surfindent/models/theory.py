@@ -105,3 +105,31 @@ def ideal_plastic_depth(force: float, radius: float, hardness: float) -> float:
         h = F / (2 pi R H) [m].
     """
     return force / (2.0 * math.pi * radius * hardness)
+
+
+def scratch_width(force: float, hardness: float) -> float:
+    """Groove width of an ideal-plastic sphere sliding under a normal load (shallow).
+
+    The load is carried by the front half of the contact circle at the hardness:
+    F = H pi w² / 8, so w = sqrt(8 F / (pi H)) (elasticity and pile-up neglected; the
+    scratch hardness 8 F / (pi w²) of ASTM G171 is then H).
+
+    Parameters
+    ----------
+    force : float
+        Normal load F [N].
+    hardness : float
+        H [Pa].
+
+    Returns
+    -------
+    float
+        w [m].
+    """
+    return math.sqrt(8.0 * force / (math.pi * hardness))
+
+
+def scratch_depth(force: float, radius: float, hardness: float) -> float:
+    """Groove depth under a sliding sphere of radius R: the cap of chord w, h = w² / (8 R) [m]
+    (twice the static depth :func:`ideal_plastic_depth` at the same load)."""
+    return scratch_width(force, hardness) ** 2 / (8.0 * radius)

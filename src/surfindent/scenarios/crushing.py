@@ -79,10 +79,11 @@ class Crushing:
                          ("crushing_breakage", self._break)):
             hooks.HOOKS[name] = fn
         if find_engine("crushing_control") is None:
+            steps = self.inputs.steps
             O.engines = O.engines + [
-                hooks.runner("crushing_control", self._control, iter_period=self.inputs.control_every),
-                hooks.runner("crushing_breakage", self._break, iter_period=self.inputs.check_every),
-                hooks.runner("crushing_record", self._record, iter_period=self.inputs.record_every)]
+                hooks.runner("crushing_control", self._control, iter_period=steps(self.inputs.control_every)),
+                hooks.runner("crushing_breakage", self._break, iter_period=steps(self.inputs.check_every)),
+                hooks.runner("crushing_record", self._record, iter_period=steps(self.inputs.record_every))]
 
     def key(self) -> dict:
         """Identity of the run for checkpoints: the inputs and the scene layout.
@@ -147,8 +148,8 @@ class Crushing:
         self._set_speed(self.inputs.approach_speed * max(-1.0, min(1.0, error / SERVO_BAND)))
         if self.state["phase"] == "approach" and abs(error) < HOLD_BAND:
             self.state.update(phase="hold", hold_start=O.iter)
-        if self.state["phase"] == "hold" and O.iter - self.state["hold_start"] >= self.inputs.hold_steps \
-                and abs(error) < HOLD_BAND:
+        held = O.iter - self.state["hold_start"] if self.state["phase"] == "hold" else -1
+        if held >= self.inputs.steps(self.inputs.hold_steps) and abs(error) < HOLD_BAND:
             self._set_speed(0.0)
             self.state["done"] = True
             self._record()

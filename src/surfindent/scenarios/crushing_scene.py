@@ -15,7 +15,7 @@ follows Hertz-Mindlin with the sand's e_n. The cohesive law has no viscous dampi
 NewtonIntegrator's numerical damping (``damping``) takes the energy the breaks release.
 """
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 
 from ..dem import masks
 from ..dem.bodies import add_grains, add_grid, cohesive_mat, frict_mat
@@ -85,7 +85,14 @@ class CrushingInputs:
     dt_safety : float
         Of the time stepper.
     check_every, control_every, record_every : int
-        Periods of the breakage check, the plate control and the records [steps].
+        Periods of the breakage check, the plate control and the records [steps of the
+        unscaled run: :meth:`steps` shortens them with ``density_scaling``].
+    density_scaling : float
+        Multiplies the sand's density (mass scaling, a device of quasi-static DEM): the time
+        step grows by its square root while the plates keep their speed, so the inertial
+        number grows by the same factor. The periods above and ``hold_steps`` shrink by it
+        (:meth:`steps`), so that they stay the same in simulated time. 1: the paper's real
+        masses (README: "Mass scaling").
     seed : int
         Of the strengths and the fragment orientations.
     sigma_ref, d_ref, weibull_m : float
@@ -123,6 +130,7 @@ class CrushingInputs:
     grid_convention: str = "tiling"
     symmetric: bool = False
     max_steps: int = 50_000_000
+    density_scaling: float = 1.0
 
     def __post_init__(self):
         if self.sand not in GRAIN_DIAMETERS:
@@ -135,13 +143,14 @@ class CrushingInputs:
             raise ValueError(f"crushing: grid_convention must be one of {CONVENTIONS}, got {self.grid_convention!r}")
         check_rule_options(self.implementation, self.motion, "crushing")
         numbers = (self.hardness, self.pressure, self.load_factor, self.rs, self.ov, self.approach_speed,
-                   self.cohesion, self.damping, self.dt_safety)
+                   self.cohesion, self.damping, self.dt_safety, self.density_scaling)
         checks = [(all(math.isfinite(v) for v in numbers), "inputs must be finite"),
                   (self.hardness > 0, "hardness must be > 0"), (self.pressure > 0, "pressure must be > 0"),
                   (self.load_factor > 0, "load_factor must be > 0"), (self.rs > 0 and self.ov >= 1, "bad grid"),
                   (self.approach_speed > 0, "approach speed must be > 0"),
                   (self.cohesion >= 0, "cohesion must be >= 0"), (0 <= self.damping < 1, "damping must be in [0, 1)"),
                   (0 < self.dt_safety <= 1, "dt_safety in (0, 1]"),
+                  (self.density_scaling >= 1, "density_scaling must be >= 1"),
                   (min(self.hold_steps, self.check_every, self.control_every, self.record_every) >= 1,
                    "periods must be >= 1")]
         for ok, msg in checks:
@@ -149,6 +158,20 @@ class CrushingInputs:
                 raise ValueError(f"crushing: {msg}")
         self.breakage()          # its own checks
         self.grid_spec()         # refuses a grid too large to build, before anything is allocated
+
+    def steps(self, n: int) -> int:
+        """A period of n steps of the unscaled run, in steps of this one: n / sqrt(density_scaling),
+        rounded, at least 1.
+
+        Parameters
+        ----------
+        n : int
+
+        Returns
+        -------
+        int
+        """
+        return max(1, round(n / math.sqrt(self.density_scaling)))
 
     @property
     def diameter(self) -> float:
@@ -218,7 +241,7 @@ def build(inputs: CrushingInputs) -> CrushingScene:
     """
     from yade import O, utils
     O.resetThisScene()
-    sand = SANDS[inputs.sand]
+    sand = replace(SANDS[inputs.sand], density=SANDS[inputs.sand].density * inputs.density_scaling)
     steel, grain_mat = frict_mat(STEEL), cohesive_mat(sand, inputs.cohesion if inputs.wet else 0.0)
     O.materials.append([steel, grain_mat])
     d0 = inputs.diameter
@@ -233,7 +256,10 @@ def build(inputs: CrushingInputs) -> CrushingScene:
     rule = dict(implementation=inputs.implementation, motion=inputs.motion)
     bottom = Surface(bottom_ids, hardness, a_s, BOTTOM, label="bottom", **rule)
     top = Surface(top_ids, hardness, a_s, TOP, label="top", **rule)
-    dt_max = utils.PWaveTimeStep()
+    # YADE's P-wave step of every sphere: the steel grid's spheres set it, although they are
+    # not integrated; it bounds the time stepper, and grows with the sand's masses like the
+    # steps it bounds
+    dt_max = utils.PWaveTimeStep() * math.sqrt(inputs.density_scaling)
     O.engines = cohesive_engines([bottom.engine, top.engine], restitution=sand.restitution, damping=inputs.damping,
                                  wet=inputs.wet, time_stepper=time_stepper(inputs.dt_safety, dt_max))
     O.dt = inputs.dt_safety * dt_max

@@ -12,7 +12,7 @@ import numpy as np
 from ..dem import masks
 from ..dem.bodies import add_grid, frict_mat
 from ..dem.engines import engines
-from ..dem.reference_rule import DEFAULT_MOTION
+from ..dem.reference_rule import DEFAULT_LATERAL_COEFFICIENT, DEFAULT_MOTION, DEFAULT_RULE
 from ..dem.surface import BOTTOM, Surface
 from ..models.grid import GridSpec
 from ..models.materials import GB_SAND, STEEL
@@ -32,7 +32,8 @@ class RainScene:
 def build(rs: float = 0.15e-3, ov: float = 2.0, size: float = 3e-3, grain_radius: float = 0.1e-3,
           speed: float = 10.0, hardness: float = 0.02e9, facing: str = "up", implementation: str = "cpp",
           rigid: bool = False, seed: int = 1, dt_safety: float = 0.3, layers: int = 1, motion: str = DEFAULT_MOTION,
-          plate_velocity=(0.0, 0.0, 0.0), restitution: float = 0.5) -> RainScene:
+          plate_velocity=(0.0, 0.0, 0.0), restitution: float = 0.5, lateral_speed: float = 0.0,
+          rule: str = DEFAULT_RULE, lateral_coefficient: float = DEFAULT_LATERAL_COEFFICIENT) -> RainScene:
     """Reset YADE's current scene (only that one) and build a grid with layers of grains.
 
     Parameters
@@ -66,6 +67,11 @@ def build(rs: float = 0.15e-3, ov: float = 2.0, size: float = 3e-3, grain_radius
         Rigid velocity of the grid [m/s].
     restitution : float or None, optional
         e_n of the contacts (None: elastic).
+    lateral_speed : float, optional
+        Grain speed along +x [m/s] (oblique rain).
+    rule : {"adapted", "original"}, optional
+    lateral_coefficient : float, optional
+        Of the flow rule (:class:`~surfindent.dem.surface.Surface`).
 
     Returns
     -------
@@ -91,12 +97,13 @@ def build(rs: float = 0.15e-3, ov: float = 2.0, size: float = 3e-3, grain_radius
         z = -spec.inward_sign * (r + gap)      # just clear of the free face
         jitter = rng.uniform(-0.05, 0.05, 2) * grain_radius
         b = utils.sphere((x + jitter[0], y + jitter[1], z), r, material=grain, mask=masks.GRAIN)
-        b.state.vel = tuple(speed * c for c in normal)
+        b.state.vel = (lateral_speed, 0.0, speed * normal[2])
         bodies.append(b)
     grain_ids = list(O.bodies.append(bodies))
 
     surface = None if rigid else Surface(grid_ids, hardness, props.a_s, normal, label="surface",
-                                         implementation=implementation, motion=motion, plate_velocity=plate_velocity)
+                                         implementation=implementation, motion=motion, plate_velocity=plate_velocity,
+                                         rule=rule, lateral_coefficient=lateral_coefficient)
     O.engines = engines([surface.engine] if surface is not None else [], restitution=restitution)
     O.dt = dt_safety * utils.PWaveTimeStep()
     return RainScene(grid_ids, grain_ids, props.a_s, surface, normal)

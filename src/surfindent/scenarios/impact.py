@@ -1,19 +1,21 @@
-"""Normal impact of a steel sphere on the indentable surface (spec section 5).
+"""Impact of a steel sphere on the indentable surface (spec section 5), normal or oblique.
 
-The indenter (radius R_p, Table 1 steel) starts just above the surface moving down at V,
-without gravity. Three surfaces: the plastic grid (flow rule, hardness H), the rigid grid
+The indenter (radius R_p, Table 1 steel) starts just above the surface moving at V,
+without gravity: down, or at ``angle`` from the surface normal, towards +x
+(velocity V (sin angle, 0, -cos angle)). Three surfaces: the plastic grid (flow rule, hardness H), the rigid grid
 (``elastic``) and a smooth plane (``plane``: a Hertzian wall, the Hertz reference). The run
 ends when the indenter has rebounded (moving up, no contact left; without gravity a stopped
 indenter is pushed off by the elastic contact).
 
 Recorded every ``record_every`` steps: time, indenter displacement (positive downward, from
 the start, where it just touches), contact force on the indenter (positive upward, i.e.
-resisting), I_V, A_y, indenter velocity (z, positive up).
+resisting), I_V, A_y, indenter velocity (z, positive up; x, along the oblique motion).
 
 Grid size: only the spheres that can be loaded are built, a disc around the impact point of
 radius 1.2 a + 4 d, with a the contact radius expected from theory (plastic: the cap of
 volume eq. 10, a = sqrt(2 R h); elastic: Hertz, a = sqrt(R delta_max)) and d the grid
-spacing. a_s is that of the full plate.
+spacing; an oblique impact stretches it along +x by 1.5 times the lateral travel during the
+expected contact time (:meth:`ImpactInputs.lateral_travel`). a_s is that of the full plate.
 """
 import math
 from dataclasses import asdict, dataclass
@@ -23,14 +25,17 @@ import numpy as np
 from ..dem import hooks, masks
 from ..dem.bodies import add_grid, frict_mat
 from ..dem.engines import engines
-from ..dem.reference_rule import DEFAULT_MOTION
+from ..dem.reference_rule import DEFAULT_LATERAL_COEFFICIENT, DEFAULT_MOTION, DEFAULT_RULE, RULES
 from ..dem.surface import BOTTOM, Surface, check_rule_options
 from ..models import theory
+from ..models.craters import crater_extent
 from ..models.grid import CONVENTIONS, GridSpec, scene_area_per_sphere
 from ..models.materials import IMPACT_STEEL
 
 PLANE_STEPS_PER_CONTACT = 5000
-RECORDED = ("time", "displacement", "force", "indentation_volume", "yield_area", "velocity")
+RECORDED = ("time", "displacement", "force", "indentation_volume", "yield_area", "velocity", "velocity_x")
+MEASURES = ("rebound_speed", "rebound_angle", "crater_length", "crater_width", "crater_depth")
+MAX_ANGLE = 85.0   # [deg]: beyond it the indenter barely touches
 
 
 @dataclass(frozen=True)
@@ -65,6 +70,12 @@ class ImpactInputs:
         (:func:`~surfindent.models.grid.scene_area_per_sphere`).
     implementation : {"cpp", "reference"}
         Of the flow rule (:class:`~surfindent.dem.surface.Surface`).
+    rule : {"adapted", "original"}
+        The paper's flow rule or Capozza & Hanley's (lateral flow, area growth).
+    lateral_coefficient : float
+        mu_a of the original rule (inf: no lateral flow).
+    angle : float
+        Of the impact velocity from the surface normal [deg], 0 (normal) to 85.
     """
     rs: float = 0.25e-3
     ov: float = 2.0
@@ -79,9 +90,19 @@ class ImpactInputs:
     implementation: str = "cpp"
     motion: str = DEFAULT_MOTION
     grid_convention: str = "tiling"
+    rule: str = DEFAULT_RULE
+    lateral_coefficient: float = DEFAULT_LATERAL_COEFFICIENT
+    angle: float = 0.0
 
     def __post_init__(self):
         check_rule_options(self.implementation, self.motion, "impact")
+        if self.rule not in RULES:
+            raise ValueError(f"impact: rule must be one of {RULES}, got {self.rule!r}")
+        if not self.lateral_coefficient > 0:
+            raise ValueError(f"impact: lateral_coefficient must be > 0 (inf: no lateral flow), got "
+                             f"{self.lateral_coefficient}")
+        if not 0 <= self.angle <= MAX_ANGLE:
+            raise ValueError(f"impact: angle must be in [0, {MAX_ANGLE:g}] deg from the normal, got {self.angle}")
         if self.grid_convention not in CONVENTIONS:
             raise ValueError(f"impact: grid_convention must be one of {CONVENTIONS}, got {self.grid_convention!r}")
         checks = [(self.rs > 0, "rs must be > 0"), (self.ov >= 1, "ov must be >= 1"),
@@ -107,15 +128,36 @@ class ImpactInputs:
         """Indenter mass [kg]."""
         return 4.0 / 3.0 * math.pi * self.indenter_radius**3 * IMPACT_STEEL.density
 
+    @property
+    def velocity_vector(self) -> tuple:
+        """Initial indenter velocity (V sin angle, 0, -V cos angle) [m/s]."""
+        a = math.radians(self.angle)
+        return (self.velocity * math.sin(a) if self.angle else 0.0, 0.0, -self.velocity * math.cos(a))
+
+    @property
+    def normal_velocity(self) -> float:
+        """V_n = V cos(angle) [m/s]."""
+        return -self.velocity_vector[2]
+
     def theory_volume(self) -> float:
-        """Eq. 10: I_V = m V² / (2H) [m³]."""
-        return theory.impact_volume(self.mass, self.velocity, self.hardness)
+        """Eq. 10 with the normal component: I_V = m V_n² / (2H) [m³] (the ideal-plastic
+        estimate; V_n = V for a normal impact)."""
+        return theory.impact_volume(self.mass, self.normal_velocity, self.hardness)
+
+    def lateral_travel(self) -> float:
+        """In-plane travel of the indenter during the expected contact [m]: V sin(angle)
+        times the longer of the Hertz contact time and the plastic one,
+        (pi/2) sqrt(m / (2 pi R H)) (F = 2 pi R H h for a shallow plastic indent)."""
+        if not self.angle:
+            return 0.0
+        plastic = math.pi / 2 * math.sqrt(self.mass / (2 * math.pi * self.indenter_radius * self.hardness))
+        return self.velocity_vector[0] * max(self.hertz()[2], plastic)
 
     def hertz(self) -> tuple:
         """(delta_max [m], F_max [N], duration [s]) of the impact on a smooth plane."""
         steel = IMPACT_STEEL
         e_star = theory.effective_modulus(steel.young, steel.poisson, steel.young, steel.poisson)
-        return theory.hertz_impact(self.mass, self.indenter_radius, e_star, self.velocity)
+        return theory.hertz_impact(self.mass, self.indenter_radius, e_star, self.normal_velocity)
 
     def footprint_radius(self) -> float:
         """Radius [m] of the disc of grid spheres built (see the module doc)."""
@@ -127,9 +169,11 @@ class ImpactInputs:
         return 1.2 * a + 4.0 * 2.0 * self.rs / self.ov
 
     def grid_spec(self) -> GridSpec:
-        """The square grid plate around the footprint disc, centred on the axis, free face at z = 0."""
+        """The grid plate around the footprint (a square centred on the axis, stretched along
+        +x by an oblique impact), free face at z = 0."""
         size = 2.0 * self.footprint_radius() + 4.0 * self.rs
-        return GridSpec(rs=self.rs, ov=self.ov, L=size, W=size, x0=-size / 2, y0=-size / 2, top_z=0.0,
+        length = size + 1.5 * self.lateral_travel()
+        return GridSpec(rs=self.rs, ov=self.ov, L=length, W=size, x0=-size / 2, y0=-size / 2, top_z=0.0,
                         convention=self.grid_convention)
 
 
@@ -157,15 +201,16 @@ def build(inputs: ImpactInputs) -> tuple:
     else:
         radius = inputs.footprint_radius()
         spec = inputs.grid_spec()
-        grid_ids, props = add_grid(spec, material=mat, disc=(0.0, 0.0, radius))
+        grid_ids, props = add_grid(spec, material=mat, disc=(0.0, 0.0, radius) if not inputs.angle else None)
         a_s = scene_area_per_sphere(spec, props)
         top = max(O.bodies[i].state.pos[2] + O.bodies[i].shape.radius for i in grid_ids)
     ball = utils.sphere((0, 0, top + inputs.indenter_radius * (1 + 1e-9)), inputs.indenter_radius,
                         material=mat, mask=masks.GRAIN)
-    ball.state.vel = (0, 0, -inputs.velocity)
+    ball.state.vel = inputs.velocity_vector
     ball_id = O.bodies.append(ball)
-    surface = Surface(grid_ids, inputs.hardness, a_s, BOTTOM, label="surface",
-                      implementation=inputs.implementation, motion=inputs.motion) if inputs.plastic else None
+    surface = Surface(grid_ids, inputs.hardness, a_s, BOTTOM, label="surface", implementation=inputs.implementation,
+                      motion=inputs.motion, rule=inputs.rule,
+                      lateral_coefficient=inputs.lateral_coefficient) if inputs.plastic else None
     O.engines = engines([surface.engine] if surface is not None else [])
     O.dt = inputs.dt_safety * utils.PWaveTimeStep()
     if inputs.plane:  # only the indenter sets PWaveTimeStep: resolve the Hertz contact time instead
@@ -188,9 +233,11 @@ def run(inputs: ImpactInputs, progress=None, probe=None) -> dict:
     -------
     dict
         Arrays :data:`RECORDED` (time [s], displacement [m], force [N],
-        indentation_volume [m³], yield_area [m²], velocity [m/s]), the grid's ``x``, ``y``
-        [m] and ``final_depth`` [m]; scalars area_per_sphere [m²], dt [s], steps, mass [kg],
-        n_spheres, plastic_work [J].
+        indentation_volume [m³], yield_area [m²], velocity and velocity_x [m/s]), the grid's
+        ``x``, ``y`` [m] and ``final_depth`` [m]; scalars area_per_sphere [m²], dt [s], steps,
+        mass [kg], n_spheres, plastic_work [J], and :data:`MEASURES`: rebound_speed [m/s],
+        rebound_angle [deg from the normal, positive along +x], crater_length, crater_width,
+        crater_depth [m] (:func:`~surfindent.models.craters.crater_extent`).
     """
     from yade import O
     grid_ids, ball_id, surface, a_s = build(inputs)
@@ -207,6 +254,7 @@ def run(inputs: ImpactInputs, progress=None, probe=None) -> dict:
         rec["indentation_volume"].append(surface.indentation_volume if surface is not None else 0.0)
         rec["yield_area"].append(surface.yield_area if surface is not None else 0.0)
         rec["velocity"].append(ball.state.vel[2])
+        rec["velocity_x"].append(ball.state.vel[0])
         status["touched"] |= force != 0.0
         if status["touched"] and force == 0.0 and ball.state.vel[2] >= 0:
             status["done"] = True
@@ -225,7 +273,10 @@ def run(inputs: ImpactInputs, progress=None, probe=None) -> dict:
     st = surface.state() if surface is not None else None
     out.update(x=xy[:, 0], y=xy[:, 1], final_depth=st.plastic_disp if st else np.zeros(len(grid_ids)),
                area_per_sphere=a_s, dt=O.dt, steps=O.iter, mass=inputs.mass, n_spheres=len(grid_ids),
-               plastic_work=st.plastic_work if st else 0.0)
+               plastic_work=st.plastic_work if st else 0.0,
+               rebound_speed=float(ball.state.vel.norm()),
+               rebound_angle=math.degrees(math.atan2(ball.state.vel[0], ball.state.vel[2])))
+    out.update(crater_extent(out["x"], out["y"], out["final_depth"]))
     return out
 
 

@@ -130,7 +130,7 @@ CRUSHING_RUNS = (  # (sand, plates, hardness [Pa], wet, load factor, approach sp
     ("GB", "indentable", 2.5e9, True, 1.0, 0.5))                        # half the approach speed
 
 
-def crushing_jobs(preset: str, runs_dir: str, runs=CRUSHING_RUNS) -> list:
+def crushing_jobs(preset: str, runs_dir: str, runs=CRUSHING_RUNS, density_scaling: float = 1.0) -> list:
     """The crushing runs of the paper's Sec. 5 (and the checks of the load and the speed) as jobs.
 
     Parameters
@@ -140,6 +140,8 @@ def crushing_jobs(preset: str, runs_dir: str, runs=CRUSHING_RUNS) -> list:
         Each run writes ``<runs_dir>/<name>.h5``.
     runs : sequence of tuple, optional
         (sand, plates, hardness [Pa] or None, wet, load factor, approach speed factor).
+    density_scaling : float, optional
+        Of every run (``--density-scaling``; names end in ``_mass<K>`` unless it is 1).
 
     Returns
     -------
@@ -161,6 +163,9 @@ def crushing_jobs(preset: str, runs_dir: str, runs=CRUSHING_RUNS) -> list:
         if speed != 1.0:
             args += quantity("approach-speed").argument(speed * CrushingInputs.approach_speed)
             name += f"_speed{speed:g}"
+        if density_scaling != 1.0:
+            args += quantity("density-scaling").argument(density_scaling)
+            name += f"_mass{density_scaling:g}"
         out.append(Job(name, script, args, os.path.join(runs_dir, name + ".h5"), 1.0))
     return out
 

@@ -1,0 +1,269 @@
+"""Scratching: a steel sphere pressed into the surface by a constant load and dragged along it.
+
+Two phases, without gravity. **Press:** the indenter (radius R, Table 1 steel) starts just
+touching the grid with the constant load F downward (YADE's permanent force) and free to
+move along z only; NewtonIntegrator's numerical damping (it acts on the indenter, the only
+integrated body) settles it for ``settle_periods`` periods of the plastic contact,
+2 pi sqrt(m / (2 pi R H)). The grid's deepest plastic displacement then is the static
+indent at the load. **Drag:** the indenter moves along +x at a constant ``speed`` (its x
+velocity imposed, y and rotations blocked: a sliding, non-rotating stylus) over
+``length``, z still free under F.
+
+Sign conventions: x along the track from the press point; depths positive into the
+surface; ``force_x`` is the contact force on the indenter along x (negative: it resists the
+motion), ``tangential_force`` its magnitude; ``force_z`` the contact force on it along z
+(positive up, F when the load is carried).
+
+The grid is the plate around the track: x from -(w + 4 d) to length + w + 4 d, y within
++-(w + 4 d), with w the sliding estimate :func:`~surfindent.models.theory.scratch_width` and d
+the grid spacing. a_s is that of the full plate.
+"""
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from ..dem import hooks, masks
+from ..dem.bodies import add_grid, frict_mat
+from ..dem.engines import engines
+from ..dem.reference_rule import DEFAULT_LATERAL_COEFFICIENT, DEFAULT_MOTION, DEFAULT_RULE, RULES
+from ..dem.surface import BOTTOM, Surface, check_rule_options
+from ..models import theory
+from ..models.craters import groove_sections
+from ..models.grid import CHOSEN_GRID, CONVENTIONS, GridSpec, scene_area_per_sphere
+from ..models.materials import IMPACT_STEEL
+
+RECORDED = ("time", "x", "depth", "force_x", "force_z", "indentation_volume", "phase")
+N_SECTIONS = 11
+
+
+@dataclass(frozen=True)
+class ScratchInputs:
+    """Inputs of one scratch (SI units); ValueError on bad values.
+
+    Attributes
+    ----------
+    load : float
+        Normal load F [N].
+    speed : float
+        Drag speed [m/s].
+    length : float
+        Track length [m].
+    indenter_radius : float
+        R [m].
+    hardness : float
+        H [Pa].
+    rs, ov : float
+        Grid [m], [-].
+    rule : {"adapted", "original"}
+    lateral_coefficient : float
+        mu_a of the original rule (inf: no lateral flow).
+    motion, implementation, grid_convention : str
+        Of the flow rule and the grid.
+    damping : float
+        NewtonIntegrator's numerical damping (on the indenter).
+    settle_periods : float
+        Length of the press phase, in periods of the plastic contact.
+    dt_safety : float
+        Time step as a fraction of YADE's PWaveTimeStep.
+    record_every : int
+        [steps].
+    """
+    load: float = 1000.0
+    speed: float = 10.0
+    length: float = 5e-3
+    indenter_radius: float = 5e-3
+    hardness: float = 1.7e9
+    rs: float = CHOSEN_GRID[0]
+    ov: float = CHOSEN_GRID[1]
+    rule: str = DEFAULT_RULE
+    lateral_coefficient: float = DEFAULT_LATERAL_COEFFICIENT
+    motion: str = DEFAULT_MOTION
+    implementation: str = "cpp"
+    grid_convention: str = "tiling"
+    damping: float = 0.3
+    settle_periods: float = 5.0
+    dt_safety: float = 0.3
+    record_every: int = 20
+
+    def __post_init__(self):
+        check_rule_options(self.implementation, self.motion, "scratch")
+        if self.rule not in RULES:
+            raise ValueError(f"scratch: rule must be one of {RULES}, got {self.rule!r}")
+        if self.grid_convention not in CONVENTIONS:
+            raise ValueError(f"scratch: grid_convention must be one of {CONVENTIONS}, got {self.grid_convention!r}")
+        numbers = (self.load, self.speed, self.length, self.indenter_radius, self.hardness, self.rs, self.ov,
+                   self.damping, self.settle_periods, self.dt_safety)
+        checks = [(all(math.isfinite(v) for v in numbers), "inputs must be finite"),
+                  (self.load > 0, "load must be > 0"), (self.speed > 0, "speed must be > 0"),
+                  (self.length > 0, "length must be > 0"), (self.indenter_radius > 0, "radius must be > 0"),
+                  (self.hardness > 0, "hardness must be > 0"), (self.rs > 0 and self.ov >= 1, "bad grid"),
+                  (self.lateral_coefficient > 0, "lateral_coefficient must be > 0 (inf: no lateral flow)"),
+                  (0 <= self.damping < 1, "damping must be in [0, 1)"),
+                  (self.settle_periods > 0, "settle_periods must be > 0"),
+                  (0 < self.dt_safety <= 1, "dt_safety must be in (0, 1]"), (self.record_every >= 1, "bad period")]
+        for ok, msg in checks:
+            if not ok:
+                raise ValueError(f"scratch: {msg}")
+        if self.width_estimate() > self.indenter_radius:
+            raise ValueError(f"scratch: the load {self.load:g} N makes a groove of about "
+                             f"{self.width_estimate() * 1e3:.3g} mm, wider than the indenter radius "
+                             f"{self.indenter_radius * 1e3:g} mm: not a shallow scratch")
+        self.grid_spec()   # refuses a grid too large to build, before anything is allocated
+
+    @property
+    def mass(self) -> float:
+        """Indenter mass [kg]."""
+        return 4.0 / 3.0 * math.pi * self.indenter_radius**3 * IMPACT_STEEL.density
+
+    def width_estimate(self) -> float:
+        """Ideal-plastic groove width sqrt(8 F / (pi H)) [m]."""
+        return theory.scratch_width(self.load, self.hardness)
+
+    def static_depth(self) -> float:
+        """Ideal-plastic static indent at the load, F / (2 pi R H) [m]."""
+        return theory.ideal_plastic_depth(self.load, self.indenter_radius, self.hardness)
+
+    def contact_period(self) -> float:
+        """2 pi sqrt(m / (2 pi R H)) [s]: the period of the plastic contact's stiffness."""
+        return 2 * math.pi * math.sqrt(self.mass / (2 * math.pi * self.indenter_radius * self.hardness))
+
+    def margin(self) -> float:
+        """Grid beyond the track on every side [m]."""
+        return self.width_estimate() + 4.0 * 2.0 * self.rs / self.ov
+
+    def grid_spec(self) -> GridSpec:
+        """The plate around the track, free face at z = 0."""
+        m = self.margin()
+        return GridSpec(rs=self.rs, ov=self.ov, L=self.length + 2 * m, W=2 * m, x0=-m, y0=-m, top_z=0.0,
+                        convention=self.grid_convention)
+
+    def section_range(self) -> tuple:
+        """Part of the track the cross-sections cut [m]: a groove width from both ends (where
+        the indenter was pressed in and where it stands at the end)."""
+        w = self.width_estimate()
+        return (w, self.length - w) if self.length > 2.5 * w else (self.length / 2, self.length / 2)
+
+
+def run(inputs: ScratchInputs, progress=None) -> dict:
+    """Build and run one scratch.
+
+    Parameters
+    ----------
+    inputs : ScratchInputs
+    progress : callable, optional
+        ``progress(phase, x, records)`` every 1000 records.
+
+    Returns
+    -------
+    dict
+        Arrays :data:`RECORDED` (time [s], x [m], depth [m] of the indenter's lowest point
+        below the undisplaced surface, force_x, force_z [N], indentation_volume [m³], phase:
+        0 press, 1 drag); the grid's ``grid_x``, ``grid_y``, ``grid_depth`` [m] at the end and
+        ``static_grid_depth`` [m] after the press; the cross-sections (``sections``: dict of
+        :func:`~surfindent.models.craters.groove_sections`); scalars (:func:`measures`).
+    """
+    from yade import O, utils
+    O.resetThisScene()
+    mat = frict_mat(IMPACT_STEEL)
+    O.materials.append(mat)
+    spec = inputs.grid_spec()
+    grid_ids, props = add_grid(spec, material=mat)
+    a_s = scene_area_per_sphere(spec, props)
+    top = max(O.bodies[i].state.pos[2] + O.bodies[i].shape.radius for i in grid_ids)
+    R = inputs.indenter_radius
+    ball = utils.sphere((0, 0, top + R * (1 + 1e-9)), R, material=mat, mask=masks.GRAIN)
+    ball.state.blockedDOFs = "xyXYZ"
+    ball_id = O.bodies.append(ball)
+    surface = Surface(grid_ids, inputs.hardness, a_s, BOTTOM, label="surface", implementation=inputs.implementation,
+                      motion=inputs.motion, rule=inputs.rule, lateral_coefficient=inputs.lateral_coefficient)
+    O.engines = engines([surface.engine], damping=inputs.damping)
+    O.dt = inputs.dt_safety * utils.PWaveTimeStep()
+    O.forces.setPermF(ball_id, (0.0, 0.0, -inputs.load))
+    rec = {k: [] for k in RECORDED}
+    state = {"phase": 0}
+
+    def record():
+        f = O.forces.f(ball_id)
+        rec["time"].append(O.time)
+        rec["x"].append(ball.state.pos[0])
+        rec["depth"].append(top - (ball.state.pos[2] - R))
+        rec["force_x"].append(f[0])
+        rec["force_z"].append(f[2] + inputs.load)        # the permanent load taken out: contacts only
+        rec["indentation_volume"].append(surface.indentation_volume)
+        rec["phase"].append(state["phase"])
+        if progress and len(rec["time"]) % 1000 == 0:
+            progress(state["phase"], ball.state.pos[0], rec)
+
+    O.engines = O.engines + [hooks.runner("scratch_recorder", record, iter_period=inputs.record_every)]
+    O.run(max(1, int(math.ceil(inputs.settle_periods * inputs.contact_period() / O.dt))), True)
+    static = surface.plastic_disp
+    state["phase"] = 1
+    ball.state.vel = (inputs.speed, 0.0, ball.state.vel[2])
+    O.run(max(1, int(math.ceil(inputs.length / inputs.speed / O.dt))), True)
+    xy = np.array([[O.bodies[i].state.pos[0], O.bodies[i].state.pos[1]] for i in grid_ids])
+    out = {k: np.array(v) for k, v in rec.items()}
+    out.update(grid_x=xy[:, 0], grid_y=xy[:, 1], grid_depth=surface.plastic_disp, static_grid_depth=static,
+               area_per_sphere=a_s, dt=O.dt, steps=O.iter, n_spheres=len(grid_ids), mass=inputs.mass,
+               plastic_work=surface.plastic_work)
+    x0, x1 = inputs.section_range()
+    out["sections"] = groove_sections(out["grid_x"], out["grid_y"], out["grid_depth"], x0, x1, N_SECTIONS,
+                                      spacing=2.0 * inputs.rs / inputs.ov)
+    out.update(measures(inputs, out))
+    return out
+
+
+def measures(inputs: ScratchInputs, out: dict) -> dict:
+    """The scratch's measures, from a run's records and sections.
+
+    Parameters
+    ----------
+    inputs : ScratchInputs
+    out : dict
+        As :func:`run` returns (before its measures are added).
+
+    Returns
+    -------
+    dict
+        groove_width, groove_depth [m]: medians over the cross-sections; width_estimate [m]
+        (:func:`~surfindent.models.theory.scratch_width`); width_ratio [-]: measured over
+        estimated; static_depth [m]: the grid's deepest plastic displacement after the press,
+        static_depth_estimate [m] (F / (2 pi R H)), depth_ratio [-]: groove depth over static
+        depth (2 for the ideal-plastic estimates); tangential_force [N] and
+        friction_coefficient [-] (over F): means over the drag records whose x lies in the
+        sectioned range; scratch_hardness [Pa]: 8 F / (pi w²) with the measured width;
+        asymmetry [-]: the largest section asymmetry (0: symmetric about the track).
+    """
+    sec = out["sections"]
+    width, depth = float(np.nanmedian(sec["width"])), float(np.nanmedian(sec["depth"]))
+    x0, x1 = inputs.section_range()
+    drag = (out["phase"] == 1) & (out["x"] >= x0) & (out["x"] <= x1)
+    tangential = float(-np.mean(out["force_x"][drag])) if drag.any() else float("nan")
+    static = float(np.max(out["static_grid_depth"])) if len(out["static_grid_depth"]) else 0.0
+    return dict(groove_width=width, groove_depth=depth, width_estimate=inputs.width_estimate(),
+                width_ratio=width / inputs.width_estimate(), static_depth=static,
+                static_depth_estimate=inputs.static_depth(), depth_ratio=depth / static if static > 0 else float("nan"),
+                tangential_force=tangential, friction_coefficient=tangential / inputs.load,
+                scratch_hardness=8 * inputs.load / (math.pi * width**2) if width > 0 else float("nan"),
+                asymmetry=float(np.nanmax(sec["asymmetry"])))
+
+
+MEASURES = ("groove_width", "groove_depth", "width_estimate", "width_ratio", "static_depth", "static_depth_estimate",
+            "depth_ratio", "tangential_force", "friction_coefficient", "scratch_hardness", "asymmetry")
+
+
+def inputs_dict(inputs: ScratchInputs) -> dict:
+    """The inputs as a flat dict, with the derived mass, estimates and contact period.
+
+    Parameters
+    ----------
+    inputs : ScratchInputs
+
+    Returns
+    -------
+    dict
+    """
+    d = asdict(inputs)
+    d.update(mass=inputs.mass, width_estimate=inputs.width_estimate(), static_depth_estimate=inputs.static_depth(),
+             contact_period=inputs.contact_period())
+    return d
