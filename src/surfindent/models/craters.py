@@ -62,8 +62,10 @@ def groove_sections(x, y, depth, x_from: float, x_to: float, n_sections: int, sp
     Returns
     -------
     dict
-        station [m] (n_sections), width [m] (extent along y of the indented spheres in the
-        strip), depth [m] (largest in the strip), centre [m] (depth-weighted mean y),
+        station [m] (n_sections), width [m] (extent along y of the indented spheres' centres
+        in the strip plus one row pitch: the groove's edge is taken halfway to the first sphere
+        left undisplaced, so the width is resolved to +-half a pitch on each side), depth [m]
+        (largest in the strip), centre [m] (depth-weighted mean y),
         asymmetry [-] (|sum of depth*y| / sum of depth*|y| in the strip: 0 for a groove
         symmetric about y = 0).
     """
@@ -77,7 +79,9 @@ def groove_sections(x, y, depth, x_from: float, x_to: float, n_sections: int, sp
         if not hit.any():
             continue
         d = depth[strip]
-        out["width"][k] = y[hit].max() - y[hit].min()
+        rows = np.unique(y[strip])
+        pitch = float(np.min(np.diff(rows))) if len(rows) > 1 else 0.0
+        out["width"][k] = y[hit].max() - y[hit].min() + pitch
         out["depth"][k] = d.max()
         out["centre"][k] = np.sum(d * y[strip]) / np.sum(d)
         out["asymmetry"][k] = abs(np.sum(d * y[strip])) / np.sum(d * np.abs(y[strip]))

@@ -139,10 +139,12 @@ class ScratchInputs:
                         convention=self.grid_convention)
 
     def section_range(self) -> tuple:
-        """Part of the track the cross-sections cut [m]: a groove width from both ends (where
-        the indenter was pressed in and where it stands at the end)."""
+        """Part of the track the cross-sections cut [m]: its second half, less a groove width
+        at the end (where the indenter stands): the groove settles to its steady depth over
+        the first millimetres (2.5 mm at 500 N with the original rule)."""
         w = self.width_estimate()
-        return (w, self.length - w) if self.length > 2.5 * w else (self.length / 2, self.length / 2)
+        start, end = max(w, self.length / 2), self.length - w
+        return (start, end) if end > start else (self.length / 2, self.length / 2)
 
 
 def run(inputs: ScratchInputs, progress=None) -> dict:
