@@ -158,7 +158,7 @@ def cohesive_engines(surface_engines=(), restitution: float = None, damping: flo
     ]
 
 
-def skip_unused_rotations():
+def skip_unused_rotations() -> None:
     """Stop the running scene's :yref:`Ig2_Sphere_Sphere_ScGeom6D` from precomputing the
     relative rotations of its contacts, which no law of :func:`cohesive_engines` reads.
 

@@ -130,6 +130,21 @@ def scratch_width(force: float, hardness: float) -> float:
 
 
 def scratch_depth(force: float, radius: float, hardness: float) -> float:
-    """Groove depth under a sliding sphere of radius R: the cap of chord w, h = w² / (8 R) [m]
-    (twice the static depth :func:`ideal_plastic_depth` at the same load)."""
+    """Groove depth under an ideal-plastic sliding sphere: the cap of chord w, h = w² / (8 R)
+    (twice the static depth :func:`ideal_plastic_depth` at the same load).
+
+    Parameters
+    ----------
+    force : float
+        Normal load F [N].
+    radius : float
+        Sphere radius R [m].
+    hardness : float
+        H [Pa].
+
+    Returns
+    -------
+    float
+        h [m].
+    """
     return scratch_width(force, hardness) ** 2 / (8.0 * radius)

@@ -69,6 +69,16 @@ def scratch_run(result: dict, inputs, path: str) -> None:
 
 
 def style_colour(k: int, n: int) -> tuple:
-    """Colour k of n along a sequential map (stations along the track)."""
+    """Colour k of n along a sequential map (stations along the track).
+
+    Parameters
+    ----------
+    k, n : int
+
+    Returns
+    -------
+    tuple
+        RGBA.
+    """
     from matplotlib import colormaps
     return colormaps["viridis"](0.1 + 0.8 * k / max(1, n - 1))
