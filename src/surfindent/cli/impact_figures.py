@@ -8,7 +8,9 @@ one in ``--out-dir``, else the committed one, so they work on a fresh clone.
 import os
 
 from ..io.readers import read_impact_summary
+from ..io.tables import read_csv
 from ..models.grid import PAPER_OV, PAPER_RS
+from ..paths import RESULTS
 from ..reports import impact_figures, impact_summary
 from . import options, outputs
 
@@ -42,11 +44,13 @@ def main(argv: list) -> int:
         rows, curves, _ = read_impact_summary(outputs.summary_to_read(args.out_dir, impact_summary.SUMMARY, "impact"))
     except ValueError as e:
         options.die(f"{e}; run 'impact_figures.py summarize' first")
+    rule_rows = read_csv(os.path.join(RESULTS, "rules", "fig6.csv"))    # the original rule, when run
     for fig in (("fig5", "fig6a", "fig6b") if args.what == "all" else (args.what,)):
         path = os.path.join(args.out_dir, f"{fig}.png")
         if fig == "fig5":
             impact_figures.fig5(rows, curves, PAPER_RS, PAPER_OV, path)
         else:
-            impact_figures.fig6(rows, fig, "velocity" if fig == "fig6a" else "hardness_GPa", PAPER_RS, PAPER_OV, path)
+            impact_figures.fig6(rows, fig, "velocity" if fig == "fig6a" else "hardness_GPa", PAPER_RS, PAPER_OV, path,
+                                original=rule_rows)
         print(f"wrote {path}")
     return 0

@@ -5,34 +5,15 @@ in --out-dir do not hold yet, one at a time in this process, and adds each row t
 soon as it is done (an interrupted study goes on where it stopped); ``figures`` draws the
 figures from the CSV files.
 """
-import csv
 import os
 import time
 
-from ..io.tables import write_csv
+from ..io.tables import read_csv as read_rows, write_csv
 from ..paths import OUT
 from ..sweeps import rule_study
 from . import options
 
 TABLES = tuple(rule_study.COLUMNS)
-
-
-def read_rows(path: str) -> list:
-    """The rows of a study CSV.
-
-    Parameters
-    ----------
-    path : str
-
-    Returns
-    -------
-    list of dict
-        Text values; none if the file does not exist.
-    """
-    if not os.path.exists(path):
-        return []
-    with open(path, newline="", encoding="utf-8") as f:
-        return list(csv.DictReader(line for line in f if not line.startswith("#")))
 
 
 def main(argv: list) -> int:

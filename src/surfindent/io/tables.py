@@ -1,5 +1,6 @@
 """CSV tables of results (one row a run or a grid), written atomically."""
 import csv
+import os
 
 from . import atomic
 
@@ -25,3 +26,21 @@ def write_csv(path: str, columns, rows, header=None) -> None:
             w = csv.DictWriter(f, fieldnames=list(columns))
             w.writeheader()
             w.writerows(rows)
+
+
+def read_csv(path: str) -> list:
+    """The rows of a CSV file written by :func:`write_csv` ('#' comment lines skipped).
+
+    Parameters
+    ----------
+    path : str
+
+    Returns
+    -------
+    list of dict
+        Text values; none if the file does not exist.
+    """
+    if not os.path.exists(path):
+        return []
+    with open(path, newline="", encoding="utf-8") as f:
+        return list(csv.DictReader(line for line in f if not line.startswith("#")))

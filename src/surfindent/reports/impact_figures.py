@@ -147,9 +147,10 @@ def fig5(rows: list, curves: dict, rs_values, ov_values, path: str) -> None:
     style.save(fig, path)
 
 
-def fig6(rows: list, sweep: str, x_key: str, rs_values, ov_values, path: str) -> None:
+def fig6(rows: list, sweep: str, x_key: str, rs_values, ov_values, path: str, original: list = ()) -> None:
     """Paper Fig. 6a (x_key 'velocity') or 6b ('hardness_GPa'): final I_V of the 12 grids
-    against eq. 10, and the ratio I_V / eq. 10 against eq. 10's volume.
+    against eq. 10, and the ratio I_V / eq. 10 against eq. 10's volume; with the original
+    rule's runs on the chosen grid beside them when given.
 
     Parameters
     ----------
@@ -162,6 +163,9 @@ def fig6(rows: list, sweep: str, x_key: str, rs_values, ov_values, path: str) ->
     ov_values : sequence of float
     path : str
         PNG file.
+    original : list of dict, optional
+        Rows of the rule study's ``fig6`` table (:mod:`surfindent.sweeps.rule_study`):
+        those of this sweep with the original rule are drawn in black.
     """
     sel = [r for r in rows if r["sweep"] == sweep]
     fig = Figure(figsize=(13, 4.8))
@@ -176,6 +180,14 @@ def fig6(rows: list, sweep: str, x_key: str, rs_values, ov_values, path: str) ->
             kw = dict(color=OV_COLORS.get(ov), marker=marker, ms=5, lw=0.8, label=f"rs {rs * 1e3:g} mm, ov {ov:g}")
             ax.plot(x, iv, **kw)
             ax2.plot(th, iv / th, **kw)
+    column = "velocity_m_s" if x_key == "velocity" else "hardness_GPa"
+    pts = sorted((float(r[column]), float(r["iv_mm3"]), float(r["theory_mm3"])) for r in original
+                 if r["sweep"] == sweep and r["rule"] == "original")
+    if pts:
+        x, iv, th = (np.array(c) for c in zip(*pts))
+        kw = dict(color="k", marker="x", ms=7, lw=1.6, label="original rule, rs 0.15 mm, ov 2")
+        ax.plot(x, iv, **kw)
+        ax2.plot(th, iv / th, **kw)
     xs = np.array(sorted({r[x_key] for r in sel})) if sel else np.array([])
     if len(xs):
         grid_x = np.linspace(xs.min(), xs.max(), 200)
@@ -197,7 +209,9 @@ def fig6(rows: list, sweep: str, x_key: str, rs_values, ov_values, path: str) ->
     ax2.axvline(20, color="grey", ls=":", lw=1, label="20 mm³")
     lo, hi = ax2.get_ylim()
     ax2.set_ylim(min(lo, 0.95), max(hi, 1.05))   # the reference line never lies on the frame
-    ax2.legend(loc="lower right", fontsize="small")
+    # the grids are named in the left panel's legend: here only the references and the original rule
+    ax2.legend(handles=[h for h in ax2.get_lines() if h.get_color() == "k" or h.get_label() == "20 mm³"],
+               loc="lower left", fontsize="small")
     ax2.set_xlabel("eq. 10 volume [mm³]")
     ax2.set_ylabel("$I_V$ / eq. 10")
     ax2.grid(alpha=0.3)
