@@ -7,9 +7,11 @@ from the start, with YADE's engine timers on, and prints
     projected_full_run_h=<projection>
 
 The projection extrapolates the plate's travel: a run ends near the gap ``--final-gap``
-(as a fraction of the grain diameter; default 0.35, the end of the measured full run in the
-README), so projected = elapsed x (1 - final gap) / (travel so far / d0), a lower bound when
-late steps cost more (more fragments, more contacts) than the first ones.
+(as a fraction of the grain diameter; default 0.09, where the full GB runs without mass
+scaling ended: 0.14 mm of 1.54 mm), so projected = elapsed x (1 - final gap) / (travel so far
+/ d0), a lower bound when late steps cost more (more fragments, more contacts, a shorter
+time step) than the first ones: the unscaled GB runs took 3.3 h where 10 minutes of this
+benchmark projected 0.4 h. ``--density-scaling`` measures a mass-scaled run.
 """
 import time
 
@@ -31,12 +33,13 @@ def main(argv: list) -> int:
     """
     ap = options.parser("The speed of a full crushing run and the share of the breakage check.")
     ap.add_argument("--seconds", type=float, default=600.0, help="wall time measured [s] (default 600)")
-    ap.add_argument("--final-gap", type=float, default=0.35, help="gap at the end of a run per d0 (default 0.35)")
+    ap.add_argument("--final-gap", type=float, default=0.09, help="gap at the end of a run per d0 (default 0.09)")
+    options.add_quantity(ap, "density-scaling", 1.0)
     ap.add_argument("--preset", choices=("full", "small"), default="full", help="crushing preset (default full)")
     args = ap.parse_args(argv)
     options.start_yade(args)
     from yade import O
-    inputs = crushing.CrushingInputs(preset=args.preset)
+    inputs = crushing.CrushingInputs(preset=args.preset, density_scaling=args.density_scaling)
     c = crushing.Crushing(inputs)
     c._start()
     O.timingEnabled = True
