@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from file_checks import assert_self_described
 
+from surfindent.io.tables import read_csv
 from surfindent.models import breakage
 from surfindent.scenarios import crushing
 
@@ -197,3 +198,21 @@ def test_a_killed_run_resumes_to_the_same_result(tmp_path):
             np.testing.assert_array_equal(a[name][()], b[name][()], err_msg=name)
         np.testing.assert_array_equal(a["bottom/depth"][()], b["bottom/depth"][()])
         np.testing.assert_array_equal(a["fragments/position"][()], b["fragments/position"][()])
+
+
+def test_the_summary_and_fig14_read_a_run_file(tmp_path):
+    """crushing_figures.py summarize + fig14 on a small run's file: the CSV row holds its
+    numbers (the summary failed on the run files' text group input_units: h5py cannot store
+    numpy text arrays)."""
+    runs = tmp_path / "runs"
+    runs.mkdir()
+    run = str(runs / "GB_small_H2.5_wet.h5")
+    subprocess.run(_script(run, str(runs / "ckpt")), check=True, capture_output=True)
+    fig = [os.path.join(ROOT, "scripts", "crushing_figures.py")]
+    for what in (["summarize", "--runs-dir", str(runs)], ["fig14"]):
+        subprocess.run(fig + what + ["--out-dir", str(tmp_path / "report")], check=True, capture_output=True)
+    rows = read_csv(str(tmp_path / "report" / "crushing_runs.csv"))
+    with h5py.File(run, "r") as f:
+        assert len(rows) == 1 and int(rows[0]["fragments"]) == int(f.attrs["fragments"])
+        assert rows[0]["density_scaling"] == "1" and rows[0]["plates"] == "indentable"
+    assert (tmp_path / "report" / "fig14_GB.png").stat().st_size > 10_000

@@ -205,8 +205,9 @@ def read_crushing_summary(path: str) -> dict:
     with _open(path, "a crushing summary (crushing_figures.py summarize)") as f:
         for name, g in f["runs"].items():
             run = _group(g)
-            for key in ("inputs", "scalars", "versions"):
-                run[key] = json.loads(g.attrs[key])
+            for key in ("inputs", "scalars", "versions", "input_units"):
+                if key in g.attrs:
+                    run[key] = json.loads(g.attrs[key])
             runs[name] = run
     return runs
 

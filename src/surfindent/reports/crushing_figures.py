@@ -73,8 +73,11 @@ def _cluster(fig, ax, run):
     f = run["fragments"]
     pos, rad = f["position"], f["radius"]
     order = np.argsort(pos[:, 2])
-    coll = _circles(ax, pos[order, 0] * 1e3, pos[order, 1] * 1e3, rad[order] * 1e3, values=pos[order, 2] * 1e3)
-    fig.colorbar(coll, ax=ax, label="height z [mm]")
+    # colours span the gap between the plates: a fragment that left them (dropped off an edge)
+    # would stretch the scale to its fall
+    coll = _circles(ax, pos[order, 0] * 1e3, pos[order, 1] * 1e3, rad[order] * 1e3, values=pos[order, 2] * 1e3,
+                    vmin=0.0, vmax=max(run["gap"][-1], 1e-12) * 1e3)
+    fig.colorbar(coll, ax=ax, label="height z above the bottom plate [mm]")
     half = 0.5 * run["inputs"]["plate_size"] * 1e3
     ax.set_xlim(-half, half)
     ax.set_ylim(-half, half)

@@ -17,7 +17,11 @@ from ..io.tables import write_csv
 
 SUMMARY = "crushing_summary.h5"
 COLUMNS = ("run", "sand", "plates", "hardness_GPa", "wet", "load_factor", "max_depth_mm", "iv_bottom_mm3",
-           "cluster_length_mm", "plates_touch", "overlap_ratio_p80", "fragments", "wall_time_s")
+           "cluster_length_mm", "plates_touch", "overlap_ratio_p80", "fragments", "wall_time_s", "density_scaling",
+           "approach_speed_m_s")
+
+
+TEXT_GROUPS = ("inputs", "scalars", "versions", "input_units")
 
 
 def _jsonable(d):
@@ -61,9 +65,10 @@ def summarize(runs_dir: str, out_dir: str) -> dict:
         top = f.create_group("runs")
         for name, run in sorted(runs.items()):
             g = top.create_group(name)
-            _write_group(g, {k: v for k, v in run.items() if k not in ("inputs", "scalars", "versions")})
-            for key in ("inputs", "scalars", "versions"):
-                g.attrs[key] = json.dumps(_jsonable(run[key]), default=str)
+            _write_group(g, {k: v for k, v in run.items() if k not in TEXT_GROUPS})
+            for key in TEXT_GROUPS:       # text: attributes as JSON
+                if key in run:
+                    g.attrs[key] = json.dumps(_jsonable(run[key]), default=str)
         f.attrs["units"] = "SI: m, N, m^3, s"
         f.attrs["versions"] = json.dumps(versions())
     write_csv(os.path.join(out_dir, "crushing_runs.csv"), COLUMNS, [table_row(n, r) for n, r in sorted(runs.items())])
@@ -91,4 +96,6 @@ def table_row(name: str, run: dict) -> dict:
                 max_depth_mm=f"{max(s['max_depth_bottom'], s['max_depth_top']) * 1e3:.5f}",
                 iv_bottom_mm3=f"{s['iv_bottom'] * 1e9:.5g}", cluster_length_mm=f"{s['cluster_length'] * 1e3:.4f}",
                 plates_touch=bool(s["plates_touch"]), overlap_ratio_p80=f"{s['overlap_ratio_p80']:.4f}",
-                fragments=int(s["fragments"]), wall_time_s=f"{s['wall_time_s']:.0f}")
+                fragments=int(s["fragments"]), wall_time_s=f"{s['wall_time_s']:.0f}",
+                density_scaling=f"{inp.get('density_scaling', 1.0):g}",    # runs before it was an input: real masses
+                approach_speed_m_s=f"{inp['approach_speed']:g}")
