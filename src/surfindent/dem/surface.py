@@ -24,8 +24,9 @@ TOP = (0.0, 0.0, 1.0)      # inward normal of a top plate, free face down
 IMPLEMENTATIONS = ("cpp", "reference")
 
 
-def check_rule_options(implementation: str, motion: str, who: str) -> None:
-    """Refuse an unknown implementation or motion of the rule.
+def check_rule_options(implementation: str, motion: str, who: str, rule: str = DEFAULT_RULE,
+                       lateral_coefficient: float = DEFAULT_LATERAL_COEFFICIENT) -> None:
+    """Refuse an unknown implementation, motion or rule, or a bad mu_a.
 
     Parameters
     ----------
@@ -35,11 +36,19 @@ def check_rule_options(implementation: str, motion: str, who: str) -> None:
         Must be one of :data:`~surfindent.dem.reference_rule.MOTIONS`.
     who : str
         Named in the message (e.g. "impact").
+    rule : str, optional
+        One of :data:`~surfindent.dem.reference_rule.RULES`.
+    lateral_coefficient : float, optional
+        mu_a, > 0 (inf: no lateral flow).
 
     Raises
     ------
     ValueError
     """
+    if rule not in RULES:
+        raise ValueError(f"{who}: rule must be one of {RULES}, got {rule!r}")
+    if not lateral_coefficient > 0:
+        raise ValueError(f"{who}: lateral_coefficient must be > 0 (inf: no lateral flow), got {lateral_coefficient}")
     if implementation not in IMPLEMENTATIONS:
         raise ValueError(f"{who}: implementation must be one of {IMPLEMENTATIONS}, got {implementation!r}")
     if motion not in MOTIONS:

@@ -25,7 +25,7 @@ import numpy as np
 from ..dem import hooks, masks
 from ..dem.bodies import add_grid, frict_mat
 from ..dem.engines import engines
-from ..dem.reference_rule import DEFAULT_LATERAL_COEFFICIENT, DEFAULT_MOTION, DEFAULT_RULE, RULES
+from ..dem.reference_rule import DEFAULT_LATERAL_COEFFICIENT, DEFAULT_MOTION, DEFAULT_RULE
 from ..dem.surface import BOTTOM, Surface, check_rule_options
 from ..models import theory
 from ..models.craters import crater_extent
@@ -95,12 +95,7 @@ class ImpactInputs:
     angle: float = 0.0
 
     def __post_init__(self):
-        check_rule_options(self.implementation, self.motion, "impact")
-        if self.rule not in RULES:
-            raise ValueError(f"impact: rule must be one of {RULES}, got {self.rule!r}")
-        if not self.lateral_coefficient > 0:
-            raise ValueError(f"impact: lateral_coefficient must be > 0 (inf: no lateral flow), got "
-                             f"{self.lateral_coefficient}")
+        check_rule_options(self.implementation, self.motion, "impact", self.rule, self.lateral_coefficient)
         if not 0 <= self.angle <= MAX_ANGLE:
             raise ValueError(f"impact: angle must be in [0, {MAX_ANGLE:g}] deg from the normal, got {self.angle}")
         if self.grid_convention not in CONVENTIONS:

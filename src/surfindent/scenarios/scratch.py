@@ -26,7 +26,7 @@ import numpy as np
 from ..dem import hooks, masks
 from ..dem.bodies import add_grid, frict_mat
 from ..dem.engines import engines
-from ..dem.reference_rule import DEFAULT_LATERAL_COEFFICIENT, DEFAULT_MOTION, DEFAULT_RULE, RULES
+from ..dem.reference_rule import DEFAULT_LATERAL_COEFFICIENT, DEFAULT_MOTION, DEFAULT_RULE
 from ..dem.surface import BOTTOM, Surface, check_rule_options
 from ..models import theory
 from ..models.craters import groove_sections
@@ -87,9 +87,7 @@ class ScratchInputs:
     record_every: int = 20
 
     def __post_init__(self):
-        check_rule_options(self.implementation, self.motion, "scratch")
-        if self.rule not in RULES:
-            raise ValueError(f"scratch: rule must be one of {RULES}, got {self.rule!r}")
+        check_rule_options(self.implementation, self.motion, "scratch", self.rule, self.lateral_coefficient)
         if self.grid_convention not in CONVENTIONS:
             raise ValueError(f"scratch: grid_convention must be one of {CONVENTIONS}, got {self.grid_convention!r}")
         numbers = (self.load, self.speed, self.length, self.indenter_radius, self.hardness, self.rs, self.ov,
@@ -98,7 +96,6 @@ class ScratchInputs:
                   (self.load > 0, "load must be > 0"), (self.speed > 0, "speed must be > 0"),
                   (self.length > 0, "length must be > 0"), (self.indenter_radius > 0, "radius must be > 0"),
                   (self.hardness > 0, "hardness must be > 0"), (self.rs > 0 and self.ov >= 1, "bad grid"),
-                  (self.lateral_coefficient > 0, "lateral_coefficient must be > 0 (inf: no lateral flow)"),
                   (0 <= self.damping < 1, "damping must be in [0, 1)"),
                   (self.settle_periods > 0, "settle_periods must be > 0"),
                   (0 < self.dt_safety <= 1, "dt_safety must be in (0, 1]"), (self.record_every >= 1, "bad period")]
