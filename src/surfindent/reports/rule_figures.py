@@ -14,8 +14,15 @@ from . import style
 MARKERS = {"adapted": "o-", "original": "s--"}
 
 
+def _same(text: str, value) -> bool:
+    """A CSV cell equals a value: numerically for numbers ("20.0" is 20), as text otherwise."""
+    if isinstance(value, (int, float)):
+        return float(text) == value
+    return text == value
+
+
 def _column(rows, name, **where) -> np.ndarray:
-    return np.array([float(r[name]) for r in rows if all(r[k] == v for k, v in where.items())])
+    return np.array([float(r[name]) for r in rows if all(_same(r[k], v) for k, v in where.items())])
 
 
 def fig6_rules(rows: list, path: str) -> None:
@@ -68,7 +75,7 @@ def oblique(rows: list, path: str) -> None:
     colours = dict(zip(rule_study.OBLIQUE_VELOCITIES, ("tab:blue", "tab:red")))
     for rule in rule_study.RULES:
         for v in rule_study.OBLIQUE_VELOCITIES:
-            sel = dict(rule=rule, velocity_m_s=f"{v:g}")
+            sel = dict(rule=rule, velocity_m_s=v)
             a = _column(rows, "angle_deg", **sel)
             if not len(a):
                 continue

@@ -1,0 +1,27 @@
+"""The rule study's tables: rows, resume keys and figure selection from CSV text (no YADE)."""
+from surfindent.reports.rule_figures import _column
+from surfindent.sweeps import rule_study
+
+
+def test_the_tables_hold_both_rules_for_every_case():
+    assert len(rule_study.rows("fig6")) == 2 * 14
+    assert len(rule_study.rows("oblique")) == 2 * 2 * 6
+    assert len(rule_study.rows("scratch")) == 2 * 4
+    for t in rule_study.COLUMNS:
+        assert {r["rule"] for r in rule_study.rows(t)} == set(rule_study.RULES)
+
+
+def test_a_row_read_back_from_its_csv_has_the_key_it_was_run_with():
+    """The resume logic: a row written to the CSV (floats as text, "20.0") is recognised as done."""
+    for t in rule_study.COLUMNS:
+        for row in rule_study.rows(t):
+            text = {k: str(v) for k, v in row.items()}
+            back = {k: (v if k in ("rule", "sweep") else float(v)) for k, v in text.items()}
+            assert rule_study.key(back) == rule_study.key(row)
+
+
+def test_figures_select_csv_rows_by_number_not_by_spelling():
+    """The oblique figure's selection found nothing when it compared "20" with the CSV's "20.0"."""
+    rows = [dict(rule="adapted", velocity_m_s="20.0", ratio="0.5"), dict(rule="adapted", velocity_m_s="45.0",
+                                                                         ratio="0.3")]
+    assert list(_column(rows, "ratio", rule="adapted", velocity_m_s=20.0)) == [0.5]
