@@ -99,19 +99,27 @@ def test_the_plates_reach_the_target_load_and_no_fragment_passes_through_a_plate
     assert m["max_depth_bottom"] > 0 and m["iv_bottom"] > 0 and m["cluster_fragments"] >= 1
 
 
-def test_mass_scaling_lengthens_the_step_and_keeps_the_quasi_static_result(small_run):
-    """Density x16: the step x4 (the fragments' and the cap's), the periods /4; the break at the
-    strength, the load reached, the bottom plate's indent as without scaling: measured 3.0 %
-    (depth) and 4.7 % (I_V) apart; asserted within 10 %."""
-    k = 16.0
-    c = crushing.Crushing(crushing.CrushingInputs(preset="small", hold_steps=2000, density_scaling=k)).run()
-    m, ev = c.measures(), c.breakage.events
-    assert c.rec["dt"][1] == pytest.approx(4 * small_run["results"][0]["dt"][1], rel=1e-9)
-    assert c.inputs.steps(c.inputs.check_every) == 25 and c.inputs.steps(c.inputs.hold_steps) == 500
-    assert ev[0]["stress"] >= ev[0]["strength"] and ev[0]["stress"] < 1.2 * ev[0]["strength"]
-    assert c.rec["load_top"][-1] == pytest.approx(c.inputs.target_force, rel=0.02)
-    assert m["iv_bottom"] == pytest.approx(small_run["measures"]["iv_bottom"], rel=0.10)
-    assert m["max_depth_bottom"] == pytest.approx(small_run["measures"]["max_depth_bottom"], rel=0.10)
+def test_mass_scaling_lengthens_the_step_and_keeps_the_quasi_static_result(tmp_path):
+    """Density x16 against real masses, both runs of the script at one thread (reproducible
+    to the bit): the step x4 (the fragments' and the cap's), the periods /4; the break at the
+    strength, the load reached, and the bottom plate's indent as with real masses, measured
+    3.0 % (depth) and 4.7 % (I_V) apart, asserted within 10 %. For scale: two real-mass runs
+    that differ only in the order their contact forces are summed (1 and 2 threads) gave I_V
+    7 % apart."""
+    files = {}
+    for k in ("1", "16"):
+        files[k] = str(tmp_path / f"k{k}.h5")
+        subprocess.run(_script(files[k], str(tmp_path / f"k{k}.ckpt")) + ["--density-scaling", k], check=True,
+                       capture_output=True)
+    with h5py.File(files["1"], "r") as real, h5py.File(files["16"], "r") as scaled:
+        assert scaled["dt"][1] == pytest.approx(4 * real["dt"][1], rel=1e-9)
+        assert scaled["events/stress"][0] >= scaled["events/strength"][0]
+        assert scaled["events/stress"][0] < 1.2 * scaled["events/strength"][0]
+        assert scaled["load_top"][-1] == pytest.approx(scaled["inputs"].attrs["target_force"], rel=0.02)
+        for name in ("iv_bottom", "max_depth_bottom"):
+            assert scaled.attrs[name] == pytest.approx(real.attrs[name], rel=0.10), name
+    inputs = crushing.CrushingInputs(preset="small", density_scaling=16.0)
+    assert inputs.steps(inputs.check_every) == 25 and inputs.steps(inputs.hold_steps) == 5000
 
 
 def test_a_cohesive_bond_holds_below_its_strength_and_fails_above():
