@@ -45,7 +45,8 @@ def impact_run(result: dict, inputs: ImpactInputs, path: str, theory_volume: flo
     iv = result["indentation_volume"] * 1e9
     ax[1].plot(t_us, iv, label="$I_V(t)$")
     if theory_volume is not None:
-        ax[1].axhline(theory_volume * 1e9, color="k", ls="--", zorder=3, label=r"eq. 10: $mV^2/2H$")
+        eq = r"eq. 10: $mV^2/2H$" if not inputs.angle else r"eq. 10 with $V_n$: $mV_n^2/2H$"
+        ax[1].axhline(theory_volume * 1e9, color="k", ls="--", zorder=3, label=eq)
         ax[1].set_ylim(0, 1.4 * max(theory_volume * 1e9, iv.max()))   # room for the legend above the line
         ratio = iv[-1] / (theory_volume * 1e9)
         ax[1].text(0.97, 0.05, f"final $I_V$ = {iv[-1]:.4g} mm³\n= {ratio:.3f} × eq. 10", transform=ax[1].transAxes,
@@ -64,18 +65,24 @@ def impact_run(result: dict, inputs: ImpactInputs, path: str, theory_volume: flo
         ax[2].set_ylabel("y [mm]")
         ax[2].set_title(f"plastic depth, max {depth_um.max():.1f} µm")
         fig.colorbar(sc, ax=ax[2], label="plastic depth [µm]")
-        r_mm = np.hypot(result["x"], result["y"]) * 1e3
-        ax[3].plot(r_mm, -depth_um, ".", ms=3, label="grid spheres")
-        if theory_volume is not None:
+        if inputs.angle:   # an oblique crater is long: its profile along the track, |y| < one spacing
+            row = np.abs(result["y"]) < 2 * inputs.rs / inputs.ov
+            ax[3].plot(result["x"][row] * 1e3, -depth_um[row], ".", ms=3, label="grid spheres, |y| < one spacing")
+            ax[3].set_xlabel("x along the impact's direction [mm]")
+            ax[3].set_title(f"depth profile along the track, {inputs.angle:g}° from the normal")
+        else:
+            r_mm = np.hypot(result["x"], result["y"]) * 1e3
+            ax[3].plot(r_mm, -depth_um, ".", ms=3, label="grid spheres")
+            ax[3].set_xlabel("distance from the impact axis [mm]")
+            ax[3].set_title("radial depth profile")
+        if theory_volume is not None and not inputs.angle:
             radius = inputs.indenter_radius
             h = theory.cap_depth(theory_volume, radius)
             r = np.linspace(0, np.sqrt(2 * radius * h), 200)
             ax[3].plot(r * 1e3, -(h - (radius - np.sqrt(radius**2 - r**2))) * 1e6, "k--",
                        label="indenter surface, cap of eq. 10's $I_V$")
         ax[3].axhline(0, color="0.5", lw=0.8, zorder=0)
-        ax[3].set_xlabel("distance from the impact axis [mm]")
         ax[3].set_ylabel("surface height [µm] (plastic depth, negative)")
-        ax[3].set_title("radial depth profile")
         ax[3].legend(loc="lower right")
     else:
         for a in ax[2:]:
@@ -86,7 +93,9 @@ def impact_run(result: dict, inputs: ImpactInputs, path: str, theory_volume: flo
     else:
         mode = f"H = {inputs.hardness / 1e9:g} GPa" if inputs.plastic else "rigid (elastic)"
         target = f"a grid rs = {inputs.rs * 1e3:g} mm, ov = {inputs.ov:g}, {mode}"
+    angle = f", {inputs.angle:g}° from the normal" if inputs.angle else ""
     fig.suptitle(f"Impact of a steel sphere R = {inputs.indenter_radius * 1e3:g} mm at V = {inputs.velocity:g} m/s"
+                 f"{angle}"
                  f"\non {target}")
     style.save(fig, path)
     return float(np.max(depth_um)) if len(depth_um) else 0.0
