@@ -110,3 +110,29 @@ def test_oblique_impact_at_zero_degrees_is_the_normal_impact():
     for k in ("indentation_volume", "force", "velocity", "final_depth"):
         np.testing.assert_allclose(oblique[k], normal[k], rtol=1e-9, atol=1e-9 * np.abs(normal[k]).max(), err_msg=k)
     np.testing.assert_allclose(oblique["velocity_x"], normal["velocity_x"], rtol=0, atol=1e-9 * 20.0)
+
+
+@pytest.mark.yade
+def test_an_oblique_impact_script_run_ploughs_a_long_crater_and_draws_it(tmp_path):
+    """scripts/impact.py --angle 75 --rule original at 20 m/s: the crater is longer than wide
+    (measured 3.15 x 2.60 mm), I_V exceeds the normal-component estimate (measured 1.17 x:
+    the tangential motion does work), the indenter leaves flatter than it came (85 deg); the
+    file holds the measures with their units and the figure is drawn."""
+    import os
+    import subprocess
+
+    import h5py
+    from file_checks import assert_self_described
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    out, png = tmp_path / "oblique.h5", tmp_path / "oblique.png"
+    p = subprocess.run([os.path.join(root, "scripts", "impact.py"), "--rs", "0.15", "--angle", "75", "--rule",
+                        "original", "--out", str(out), "--plot", str(png), "--quiet"], capture_output=True, text=True,
+                       timeout=600)
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert "crater" in p.stdout and png.stat().st_size > 10_000
+    with h5py.File(out, "r") as f:
+        a = f.attrs
+        assert a["crater_length"] > 1.1 * a["crater_width"]
+        assert f["indentation_volume"][-1] > f["inputs"].attrs["theory_volume"]
+        assert a["rebound_angle"] > 75.0
+    assert_self_described(str(out))
