@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 
 from conftest import PREFIX, ROOT
+from sockets import listening_sockets
 from surfindent.io.hdf5 import write_results
 from surfindent.models.grid import MAX_SPHERES, GridSpec
 
@@ -239,31 +240,6 @@ def test_a_run_shows_no_yade_banner_and_opens_no_server(tmp_path):
         assert noise not in p.stdout + p.stderr
 
 
-def _listening_inodes():
-    """Socket inodes in the LISTEN state (TCP, IPv4 and IPv6)."""
-    inodes = set()
-    for table in ("/proc/net/tcp", "/proc/net/tcp6"):
-        try:
-            rows = open(table).read().splitlines()[1:]
-        except OSError:
-            continue
-        inodes |= {r.split()[9] for r in rows if r.split()[3] == "0A"}
-    return inodes
-
-
-def _open_listening_sockets(pid):
-    """The listening sockets a process (and its threads) holds open."""
-    listening, found = _listening_inodes(), []
-    for fd in glob.glob(f"/proc/{pid}/fd/*"):
-        try:
-            target = os.readlink(fd)
-        except OSError:
-            continue
-        if target.startswith("socket:[") and target[8:-1] in listening:
-            found.append(target)
-    return found
-
-
 @pytest.mark.yade
 def test_a_scenario_run_opens_no_listening_socket_and_gives_the_launchers_result(tmp_path):
     """Watched in the socket table while it runs: no TCP port (the yade launcher opens two);
@@ -275,7 +251,7 @@ def test_a_scenario_run_opens_no_listening_socket_and_gives_the_launchers_result
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     seen, looks = [], 0
     while proc.poll() is None:
-        seen += _open_listening_sockets(proc.pid)
+        seen += listening_sockets(proc.pid)
         looks += 1
         time.sleep(0.05)
     assert proc.returncode == 0 and looks >= 5, "the run was watched while it ran"
@@ -284,7 +260,7 @@ def test_a_scenario_run_opens_no_listening_socket_and_gives_the_launchers_result
                             env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline, opened = time.time() + 60, []
     while yade.poll() is None and not opened and time.time() < deadline:
-        opened = _open_listening_sockets(yade.pid)
+        opened = listening_sockets(yade.pid)
         time.sleep(0.05)
     yade.wait(timeout=300)
     assert opened, "the launcher's servers are seen by the same check (the check can fail)"

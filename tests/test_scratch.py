@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from surfindent.models import theory
+from surfindent.models.materials import IMPACT_STEEL
 from surfindent.scenarios import scratch
 
 pytestmark = pytest.mark.yade
@@ -42,7 +43,8 @@ def test_original_rule_groove_width_lies_between_the_ideal_plastic_estimates(run
     Measured 1.30 mm. Ploughing deepens the groove beyond the static indent (measured 2.7 x;
     the ideal-plastic estimates: 2 x)."""
     r, inputs = runs["original"], scratch.ScratchInputs(load=LOAD, length=3e-3)
-    limited = theory.scratch_width(LOAD, inputs.hardness * inputs.lateral_coefficient / 0.5)
+    limited = theory.scratch_width(LOAD, theory.friction_limited_hardness(inputs.hardness, inputs.lateral_coefficient,
+                                                                          IMPACT_STEEL.friction))
     assert theory.scratch_width(LOAD, inputs.hardness) < r["groove_width"] < limited + row_pitch(inputs)
     assert r["depth_ratio"] > 1.0
     assert r["friction_coefficient"] >= 0.5

@@ -1,6 +1,7 @@
 """``scripts/impact_figures.py``: the paper's Figs. 5, 6a and 6b from the impact sweep, one command each.
 
-``summarize`` reads the run files of ``scripts/impact_sweep.py`` and writes the small summary
+``summarize`` reads the run files of the impact tables (``scripts/sweep.py
+data/sweeps/impact_<sweep>.csv … --out <runs dir>/<sweep>``) and writes the small summary
 files (:mod:`surfindent.reports.impact_summary`) into ``--out-dir`` (default out/impact; the
 committed ones are in data/results/impact/). The figure commands read only a summary: the
 one in ``--out-dir``, else the committed one, so they work on a fresh clone.

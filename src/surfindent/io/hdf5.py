@@ -204,6 +204,26 @@ def write_results(path: str, datasets: dict, inputs: dict, units: dict = None, g
             f.attrs[k] = encode_attr(v)
 
 
+def command_line(path: str) -> list:
+    """The command line that wrote a run file, as a list of words.
+
+    Parameters
+    ----------
+    path : str
+
+    Returns
+    -------
+    list of str or None
+        None for a missing or unreadable file, or one without a command line.
+    """
+    try:
+        with h5py.File(path, "r") as f:
+            line = f.attrs.get("command_line")
+    except (OSError, ValueError):
+        return None
+    return shlex.split(line.decode() if isinstance(line, bytes) else line) if line else None
+
+
 def is_complete(path: str) -> bool:
     """Whether a file is an HDF5 file that :func:`new_file` finished.
 

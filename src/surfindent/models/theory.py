@@ -129,6 +129,29 @@ def scratch_width(force: float, hardness: float) -> float:
     return math.sqrt(8.0 * force / (math.pi * hardness))
 
 
+def friction_limited_hardness(hardness: float, lateral_coefficient: float, friction: float) -> float:
+    """The hardness a sliding contact meets under the original rule: H min(1, mu_a / mu).
+
+    With a tangential force F_t = mu F_n a sphere flows laterally once F_t > a_i mu_a H, that
+    is once F_n > (mu_a / mu) a_i H: below H when mu_a < mu.
+
+    Parameters
+    ----------
+    hardness : float
+        H [Pa].
+    lateral_coefficient : float
+        mu_a [-] (inf: no lateral flow, H itself).
+    friction : float
+        mu of the sliding contact [-].
+
+    Returns
+    -------
+    float
+        [Pa].
+    """
+    return hardness * min(1.0, lateral_coefficient / friction)
+
+
 def scratch_depth(force: float, radius: float, hardness: float) -> float:
     """Groove depth under an ideal-plastic sliding sphere: the cap of chord w, h = w² / (8 R)
     (twice the static depth :func:`ideal_plastic_depth` at the same load).

@@ -18,7 +18,6 @@ from ..io.hdf5 import is_complete, write_results
 from ..io.readers import read_impact_summary, read_run
 from ..io.tables import write_csv
 from ..paths import REPO
-from ..sweeps.paper_sweeps import SWEEPS
 
 SUMMARY = "impact_summary.h5"
 CURVE_POINTS = 2000
@@ -26,6 +25,8 @@ COLUMNS = ("sweep", "name", "rs_mm", "ov", "velocity", "hardness_GPa", "elastic"
            "I_V_theory_mm3", "deviation_percent", "max_force_N", "max_displacement_mm", "spheres", "steps",
            "dt_s", "wall_s")
 DEVIATION_AT_MM3 = (5.0, 20.0, 40.0)
+
+SWEEPS = ("fig5", "fig6a", "fig6b")   # subfolders of the runs folder: the runs of data/sweeps/impact_<sweep>.csv
 
 
 def run_row(path: str) -> tuple:
@@ -95,7 +96,8 @@ def summarize(runs_dir: str, out_dir: str) -> list:
             rows = [r for r in rows if (r["sweep"], r["name"]) != (sweep, row["name"])] + [row]
             curves[f"{sweep}/{row['name']}"] = curve
     if not rows:
-        raise ValueError(f"no complete run files under {runs_dir}: run scripts/impact_sweep.py first")
+        raise ValueError(f"no complete run files under {runs_dir}: run scripts/sweep.py data/sweeps/impact_<sweep>.csv "
+                         "--scenario impact --out <runs dir>/<sweep> first")
     rows.sort(key=lambda r: (r["sweep"], r["name"]))
     table = {c: np.array([r[c] for r in rows]) for c in COLUMNS if c not in ("sweep", "name")}
     table["sweep"] = np.array([r["sweep"] for r in rows], dtype="S8")

@@ -7,6 +7,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ..models import theory
+from ..models.materials import IMPACT_STEEL
 from ..scenarios.scratch import ScratchInputs
 from ..sweeps import rule_study
 from . import style
@@ -126,7 +127,7 @@ def scratch_widths(rows: list, path: str) -> None:
         ax[1].plot(f[o], _column(rows, "depth_ratio", rule=rule)[o], MARKERS[rule], label=f"{rule} rule")
     ax[0].plot(loads, [theory.scratch_width(x, d.hardness) * 1e3 for x in loads], "k:",
                label=r"$\sqrt{8F/\pi H}$")
-    limited = d.hardness * d.lateral_coefficient / rule_study.FRICTION
+    limited = theory.friction_limited_hardness(d.hardness, d.lateral_coefficient, IMPACT_STEEL.friction)
     ax[0].plot(loads, [theory.scratch_width(x, limited) * 1e3 for x in loads], "k-.",
                label=r"$\sqrt{8F/\pi H'}$, $H' = H\mu_a/\mu$")
     ax[1].axhline(2, color="k", ls=":", label="ideal-plastic: 2")

@@ -1,5 +1,6 @@
-"""Many runs: the paper's parameter sweeps and the process pool that runs them.
+"""Many runs: parameter tables run on dask.distributed, and the study of the two flow rules.
 
-paper_sweeps  the runs behind the paper's Figs. 5, 6, 9 and 10
-process_pool  parallel YADE processes, resumable, lock-protected, with progress
+run_tables   tables of runs (CSV, yade-batch) as the scenarios' command lines
+dask_runner  the runs as YADE processes on dask workers: resume, locks, failures, progress
+rule_study   the adapted and the original rule side by side (Fig. 6, oblique impact, scratch)
 """

@@ -10,12 +10,15 @@ Three tables, each row one run on the chosen grid (rs = 0.15 mm, ov = 2) with ei
 :func:`run_row` runs one row in this process and returns its CSV values (units in the
 column names).
 """
-import math
+import os
 import time
 
+from ..models import theory
 from ..models.grid import CHOSEN_GRID
+from ..models.materials import IMPACT_STEEL
+from ..paths import SWEEP_TABLES
 from ..scenarios import impact, scratch
-from . import paper_sweeps
+from .run_tables import read_table
 
 RULES = ("adapted", "original")
 OBLIQUE_ANGLES = (0.0, 15.0, 30.0, 45.0, 60.0, 75.0)           # [deg]
@@ -23,7 +26,6 @@ OBLIQUE_VELOCITIES = (20.0, 45.0)                              # [m/s]
 OBLIQUE_HARDNESS = 1.7e9                                       # [Pa]
 SCRATCH_LOADS = (250.0, 500.0, 1000.0, 2000.0)                 # [N]
 SCRATCH_LENGTH = 5e-3                                          # [m]
-FRICTION = 0.5                                                 # Table 1's mu of the steel contacts
 
 COLUMNS = {
     "fig6": ("rule", "sweep", "velocity_m_s", "hardness_GPa", "iv_mm3", "theory_mm3", "ratio", "wall_s"),
@@ -47,16 +49,33 @@ def rows(table: str) -> list:
     list of dict
     """
     if table == "fig6":
-        return ([dict(rule=r, sweep="fig6a", velocity_m_s=v, hardness_GPa=paper_sweeps.FIG6A_HARDNESS / 1e9)
-                 for r in RULES for v in paper_sweeps.FIG6A_VELOCITIES] +
-                [dict(rule=r, sweep="fig6b", velocity_m_s=paper_sweeps.FIG6B_VELOCITY, hardness_GPa=h / 1e9)
-                 for r in RULES for h in paper_sweeps.FIG6B_HARDNESSES])
+        return [dict(rule=r, sweep=sweep, velocity_m_s=v, hardness_GPa=h)
+                for sweep in ("fig6a", "fig6b") for r in RULES for v, h in paper_impacts(sweep)]
     if table == "oblique":
         return [dict(rule=r, velocity_m_s=v, angle_deg=a) for r in RULES for v in OBLIQUE_VELOCITIES
                 for a in OBLIQUE_ANGLES]
     if table == "scratch":
         return [dict(rule=r, load_N=f) for r in RULES for f in SCRATCH_LOADS]
     raise ValueError(f"rule study: unknown table {table!r}; known: {sorted(COLUMNS)}")
+
+
+def paper_impacts(sweep: str) -> list:
+    """The speeds and hardnesses of a Fig. 6 sweep on the chosen grid, from its table in ``data/sweeps``.
+
+    Parameters
+    ----------
+    sweep : {"fig6a", "fig6b"}
+        The table ``data/sweeps/impact_<sweep>.csv``.
+
+    Returns
+    -------
+    list of tuple
+        ``(V [m/s], H [GPa])``, increasing.
+    """
+    rs, ov = (f"{x:g}" for x in (CHOSEN_GRID[0] * 1e3, CHOSEN_GRID[1]))
+    runs = read_table(os.path.join(SWEEP_TABLES, f"impact_{sweep}.csv"))
+    return sorted((float(r.values["velocity"]), float(r.values["hardness"])) for r in runs
+                  if (f"{float(r.values['rs'] or 'nan'):g}", f"{float(r.values['ov'] or 'nan'):g}") == (rs, ov))
 
 
 def key(row: dict) -> tuple:
@@ -129,7 +148,7 @@ def scratch_width_limited(inputs) -> float:
     float
         Width [m] (with H itself for the adapted rule or without lateral flow).
     """
-    from ..models import theory
-    return theory.scratch_width(inputs.load, inputs.hardness * min(1.0, inputs.lateral_coefficient / FRICTION)) \
-        if inputs.rule == "original" and math.isfinite(inputs.lateral_coefficient) else \
-        theory.scratch_width(inputs.load, inputs.hardness)
+    if inputs.rule != "original":
+        return theory.scratch_width(inputs.load, inputs.hardness)
+    return theory.scratch_width(inputs.load, theory.friction_limited_hardness(
+        inputs.hardness, inputs.lateral_coefficient, IMPACT_STEEL.friction))

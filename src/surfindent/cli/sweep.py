@@ -1,0 +1,133 @@
+"""``scripts/sweep.py``: run a table of scenario runs on dask.distributed, locally or on a cluster (resumable).
+
+    python3 scripts/sweep.py TABLE --scenario impact|compression|calibration|crushing --out DIR
+                             [--jobs N | --scheduler ADDRESS] [--only PATTERN ...] [--force] [--dry-run]
+
+A table has one row per run and one column per option of the scenario's command, in its
+units (:mod:`surfindent.sweeps.run_tables`: CSV, or YADE's ``yade-batch`` format); the
+paper's sweeps are tables in ``data/sweeps/``. Every row is checked by the scenario's own
+parser before anything runs (a bad value is refused with the table's line). Each run is
+its own YADE process writing ``DIR/<name>.h5`` (log ``DIR/<name>.log``); a run whose
+complete file has the same arguments is skipped, one with other arguments is refused
+unless ``--force`` (:mod:`surfindent.sweeps.dask_runner`).
+"""
+import contextlib
+import fnmatch
+import importlib
+import io
+import os
+
+from ..paths import REPO
+from ..sweeps import dask_runner, run_tables
+from . import options
+
+SCENARIOS = {"impact": (), "compression": (), "calibration": ("run",), "crushing": ()}   # leading subcommand
+
+
+def check_run(scenario: str, run: run_tables.TableRun, path: str) -> str:
+    """The scenario parser's verdict on a row, without running anything.
+
+    Parameters
+    ----------
+    scenario : str
+        A key of :data:`SCENARIOS`.
+    run : TableRun
+    path : str
+        The run's output file.
+
+    Returns
+    -------
+    str or None
+        The parser's one-line error, or None if the row is valid.
+    """
+    parse = importlib.import_module(f"surfindent.cli.{scenario}").parse
+    err = io.StringIO()
+    try:
+        with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+            parse([*SCENARIOS[scenario], *run.args, "--out", path, "--force"])
+    except SystemExit as e:
+        if e.code:
+            lines = [line for line in err.getvalue().splitlines() if line.strip()]
+            message = lines[-1].split(": error: ", 1)[-1] if lines else f"exit status {e.code}"
+            return message.replace(" (see --help)", "") + f" (scripts/{scenario}.py --help lists its options)"
+    return None
+
+
+def main(argv: list) -> int:
+    """Run a table's incomplete runs.
+
+    Parameters
+    ----------
+    argv : list of str
+
+    Returns
+    -------
+    int
+        1 if a run failed, else 0.
+    """
+    ap = options.parser("Run a table of scenario runs (one row per run, one column per option of the scenario) "
+                        "on dask.distributed, locally or through a running scheduler; resumable.")
+    ap.add_argument("table", help="CSV (columns: the scenario's options without dashes, in its units; 'name' "
+                                  "names the run) or a yade-batch table; the paper's are in data/sweeps/")
+    ap.add_argument("--scenario", required=True, choices=tuple(SCENARIOS), help="the scenario of every row")
+    ap.add_argument("--out", required=True, help="folder of the run files <name>.h5 and their logs")
+    where = ap.add_mutually_exclusive_group()
+    where.add_argument("--jobs", type=int, default=None,
+                       help="runs at a time on this machine (a local dask cluster; default: the cores, "
+                            f"{os.cpu_count() or 1})")
+    where.add_argument("--scheduler", default=None,
+                       help="address of a running dask scheduler (tcp://HOST:8786, or tls://…); its workers "
+                            "need this repository and --out at the same paths")
+    ap.add_argument("--only", nargs="+", default=None, metavar="PATTERN",
+                    help="run only the rows whose name matches one of these patterns (shell-style: "
+                         "'GB_full_rs0.25_*'; default all)")
+    ap.add_argument("--force", action="store_true",
+                    help="redo runs whose complete file was made with other arguments (default: refuse)")
+    ap.add_argument("--dry-run", action="store_true", help="check the table and list the runs to do; run nothing")
+    args = ap.parse_args(argv)
+    if args.jobs is not None and args.jobs < 1:
+        ap.error("--jobs must be >= 1")
+    if args.scheduler is not None and "://" not in args.scheduler:
+        ap.error(f"--scheduler {args.scheduler!r} is not an address: give tcp://HOST:PORT (or tls://HOST:PORT)")
+    try:
+        rows = run_tables.read_table(args.table)
+    except ValueError as e:
+        ap.error(str(e))
+    if args.only:
+        rows = [r for r in rows if any(fnmatch.fnmatchcase(r.name, p) for p in args.only)]
+        if not rows:
+            ap.error(f"no run of {args.table} matches --only {' '.join(args.only)}")
+    out_dir = os.path.abspath(args.out)
+    script = os.path.join(REPO, "scripts", f"{args.scenario}.py")
+    runs = [dask_runner.SweepRun(r.name, script, [*SCENARIOS[args.scenario], *r.args],
+                                 os.path.join(out_dir, r.name + ".h5")) for r in rows]
+    for row, run in zip(rows, runs):
+        error = check_run(args.scenario, row, run.path)
+        if error:
+            ap.exit(2, f"{ap.prog}: error: {args.table} line {row.line} ({row.name}): {error}\n")
+    todo, conflicts, done = [], [], 0
+    for run in runs:
+        state = dask_runner.resume_state(run)
+        if state == "done":
+            done += 1
+        else:
+            todo.append(run)
+            if state != "todo":
+                conflicts.append(f"{run.name} ({state[len('conflict: '):]})")
+    if conflicts and not args.force:
+        ap.error(f"{len(conflicts)} complete run files in {out_dir} were made with other arguments: "
+                 f"{conflicts[0]}{' …' if len(conflicts) > 1 else ''}; give --force to redo them, or another --out")
+    place = f"scheduler {args.scheduler}" if args.scheduler else f"{args.jobs or os.cpu_count() or 1} local workers"
+    print(f"{args.table}: {len(runs)} {args.scenario} runs, {done} already complete, {len(todo)} to do on {place}",
+          flush=True)
+    if args.dry_run:
+        for run in todo:
+            print("  " + dask_runner.shell_line(run))
+        return 0
+    if not todo:
+        return 0
+    client = dask_runner.remote_client(args.scheduler) if args.scheduler else \
+        dask_runner.local_client(args.jobs or os.cpu_count() or 1)
+    with client as c:
+        results = dask_runner.run_all(todo, c, out=lambda line: print(line, flush=True))
+    return 1 if any(r["status"] == "failed" for r in results) else 0

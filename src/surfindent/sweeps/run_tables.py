@@ -1,0 +1,162 @@
+"""Parameter tables: one row per run, one column per command-line option of the scenario.
+
+Two formats are read, told apart by the file name:
+
+- **CSV** (``*.csv``): the first row names the columns, each an option of the scenario's
+  command without its dashes (``rs``, ``velocity``, ``grid-convention``), typed in the
+  command's units (mm, m/s, GPa, …: ``scripts/NAME.py --help``). An empty cell leaves the
+  option at its default; a switch (an option without a value, such as ``elastic`` or
+  ``dry``) is ``yes`` or ``no``; a cell with several values separated by spaces gives an
+  option that takes several (``hardness`` of the calibration: ``1.5 2 2.5``). The column
+  ``name`` names the run's file (``<name>.h5``); without it the name is made from the
+  values (``rs0.15_ov2_velocity45``).
+- **YADE's batch tables** (any other name; the format of ``yade-batch``, read by YADE's own
+  :class:`yade.utils.TableParamReader`): columns separated by blanks, ``#`` comments, ``=``
+  repeats the value above, ``description`` names the run (else the columns ending in
+  ``!``); the column ``!OMP_NUM_THREADS`` becomes ``--threads``. One value per cell.
+
+Every row is turned into the command-line arguments of the scenario here; whether the
+values are valid is decided by the scenario's own parser (:mod:`surfindent.cli.sweep`).
+"""
+import csv
+import os
+import re
+from dataclasses import dataclass, field
+
+SWITCH_VALUES = {"yes": True, "true": True, "no": False, "false": False}
+NAME_COLUMN = "name"
+RESERVED = ("out", "force")          # the sweep owns the output
+
+
+@dataclass
+class TableRun:
+    """One row of a table.
+
+    Attributes
+    ----------
+    name : str
+        The run's file name without ``.h5``.
+    line : int
+        Its line in the table (for messages).
+    args : list of str
+        The scenario's command-line arguments, without ``--out``.
+    values : dict
+        Column -> cell text, as in the table.
+    """
+    name: str
+    line: int
+    args: list = field(default_factory=list)
+    values: dict = field(default_factory=dict)
+
+
+def read_table(path: str) -> list:
+    """The runs of a table file.
+
+    Parameters
+    ----------
+    path : str
+        A CSV (``*.csv``) or a ``yade-batch`` table (any other name).
+
+    Returns
+    -------
+    list of TableRun
+        In the table's order.
+
+    Raises
+    ------
+    ValueError
+        One line naming the file and the line: a missing file, no rows, a reserved or empty
+        column, a bad switch value, a name used twice or not usable as a file name.
+    """
+    if not os.path.isfile(path):
+        raise ValueError(f"table {path} does not exist")
+    rows = _csv_rows(path) if path.endswith(".csv") else _batch_rows(path)
+    if not rows:
+        raise ValueError(f"table {path} has no runs")
+    runs, seen = [], {}
+    for line, values in rows:
+        name = values.pop(NAME_COLUMN, "") or _name_from(values)
+        if not re.fullmatch(r"[A-Za-z0-9_.+=,-]+", name):
+            raise ValueError(f"{path} line {line}: run name {name!r} is not usable as a file name "
+                             "(letters, digits and _ . + = , - only)")
+        if name in seen:
+            raise ValueError(f"{path} line {line}: run name {name!r} is already used on line {seen[name]}")
+        seen[name] = line
+        runs.append(TableRun(name, line, _arguments(values), values))
+    return runs
+
+
+def _csv_rows(path):
+    with open(path, newline="") as f:
+        # comment lines become empty ones, so that the reader's line numbers are the file's
+        reader = csv.reader("\n" if line.lstrip().startswith("#") else line for line in f)
+        header, rows = None, []
+        for cells in reader:
+            k = reader.line_num
+            if not any(c.strip() for c in cells):
+                continue
+            if header is None:
+                header = [h.strip() for h in cells]
+                _check_columns(header, path)
+                continue
+            if len(cells) != len(header):
+                raise ValueError(f"{path} line {k}: {len(cells)} cells, the header has {len(header)}")
+            rows.append((k, {h: c.strip() for h, c in zip(header, cells)}))
+    return rows
+
+
+def _batch_rows(path):
+    from ..dem import locate
+    locate.ensure_importable()
+    from yade.utils import TableParamReader
+    try:
+        table = TableParamReader(path).paramDict()
+    except (IndexError, RuntimeError) as e:
+        raise ValueError(f"{path}: not a yade-batch table ({e})") from None
+    rows = []
+    for line in sorted(table):
+        values = {}
+        for column, cell in table[line].items():
+            column = "threads" if column == "!OMP_NUM_THREADS" else column
+            if column.startswith("!"):
+                raise ValueError(f"{path}: column {column} of yade-batch is not used by the scenarios "
+                                 "(only !OMP_NUM_THREADS is, as --threads)")
+            values[NAME_COLUMN if column == "description" else column] = cell.strip("'\"")
+        rows.append((line, values))
+    if rows:
+        _check_columns(list(rows[0][1]), path)
+    return rows
+
+
+def _check_columns(header, path):
+    for h in header:
+        if not h:
+            raise ValueError(f"{path}: a column has no name")
+        if h.lstrip("-") in RESERVED:
+            raise ValueError(f"{path}: column {h!r} is set by the sweep (--out DIR, and each run's file is "
+                             "<name>.h5): remove it")
+    if len(set(header)) != len(header):
+        raise ValueError(f"{path}: a column name is repeated")
+
+
+def _arguments(values):
+    args = []
+    for column, cell in values.items():
+        option = "--" + column.lstrip("-")
+        if cell == "":
+            continue
+        if cell.lower() in SWITCH_VALUES:
+            if SWITCH_VALUES[cell.lower()]:
+                args.append(option)
+            continue
+        args += [option, *cell.split()]
+    return args
+
+
+def _name_from(values):
+    parts = []
+    for column, cell in values.items():
+        if cell == "" or cell.lower() in ("no", "false"):
+            continue
+        parts.append(column if cell.lower() in ("yes", "true") else column + "-".join(cell.split()))
+    return "_".join(parts) or "default"

@@ -1,0 +1,214 @@
+"""The table-driven sweep on dask.distributed: tables, resume, failures, a scheduler started by hand, no ports.
+
+Tables become the scenarios' command lines (CSV and YADE's batch format); every row of the
+paper's tables passes its scenario's parser; a complete file with the same arguments is
+skipped, one with other arguments refused; a failed run is reported with its log and the
+others finish; the scenario processes of a sweep listen on no port; the same table runs on
+a ``dask scheduler`` with two ``dask worker`` processes started by hand.
+"""
+import glob
+import os
+import subprocess
+import sys
+import time
+
+import pytest
+
+from conftest import PREFIX, ROOT
+from sockets import descendants, listening_sockets
+from surfindent.cli.sweep import SCENARIOS, check_run
+from surfindent.io.hdf5 import is_complete, write_results
+from surfindent.scenarios.impact import ImpactInputs
+from surfindent.sweeps import dask_runner, run_tables
+
+SWEEP = os.path.join(ROOT, "scripts", "sweep.py")
+TINY = "name,rs,velocity,elastic\nslow,0.25,5,no\nfast,0.25,10,yes\n"     # two impacts, seconds each
+
+
+def _table(tmp_path, text, name="table.csv"):
+    path = tmp_path / name
+    path.write_text(text)
+    return str(path)
+
+
+def test_a_csv_table_gives_the_scenarios_command_lines(tmp_path):
+    """Empty cells keep the default, switches are yes/no, a cell may hold several values, names
+    come from the 'name' column or from the values."""
+    runs = run_tables.read_table(_table(tmp_path, "# a comment\nrs,velocity,elastic,hardness\n"
+                                                  "0.25,20,no,1.5 2\n0.15,,yes,\n"))
+    assert [r.args for r in runs] == [["--rs", "0.25", "--velocity", "20", "--hardness", "1.5", "2"],
+                                      ["--rs", "0.15", "--elastic"]]
+    assert [r.name for r in runs] == ["rs0.25_velocity20_hardness1.5-2", "rs0.15_elastic"]
+    assert [r.line for r in runs] == [3, 4]
+    named = run_tables.read_table(_table(tmp_path, "name,rs\nfirst,0.25\n", "named.csv"))
+    assert (named[0].name, named[0].args) == ("first", ["--rs", "0.25"])
+
+
+@pytest.mark.parametrize("text, message", [
+    ("name,rs\na,0.25\na,0.15\n", "already used on line 2"),
+    ("rs,out\n0.25,x.h5\n", "set by the sweep"),
+    ("rs,velocity\n0.25\n", "1 cells, the header has 2"),
+    ("name,rs\na/b,0.25\n", "not usable as a file name"),
+    ("rs,rs\n0.25,0.15\n", "repeated"),
+    ("rs\n", "has no runs"),
+])
+def test_a_bad_table_is_refused_with_its_line(tmp_path, text, message):
+    with pytest.raises(ValueError, match=message):
+        run_tables.read_table(_table(tmp_path, text))
+
+
+@pytest.mark.yade
+def test_a_yade_batch_table_is_read_by_yades_own_reader(tmp_path):
+    """YADE's format: blanks, '=' repeats the value above, the columns ending in '!' name the run,
+    !OMP_NUM_THREADS becomes --threads."""
+    path = _table(tmp_path, "rs velocity! !OMP_NUM_THREADS\n0.25 20 2   # first\n\n= 30 =\n", "runs.table")
+    runs = run_tables.read_table(path)
+    assert [r.args for r in runs] == [["--rs", "0.25", "--velocity", "20", "--threads", "2"],
+                                      ["--rs", "0.25", "--velocity", "30", "--threads", "2"]]
+    assert [r.name for r in runs] == ["velocity=20", "velocity=30"]
+    bad = _table(tmp_path, "rs !EXEC\n0.25 x\n", "bad.table")
+    with pytest.raises(ValueError, match="!EXEC"):
+        run_tables.read_table(bad)
+
+
+def test_every_row_of_the_papers_tables_passes_its_scenarios_parser(tmp_path):
+    """The tables in data/sweeps are valid input of their scenario, and span what the paper's figures need."""
+    tables = sorted(glob.glob(os.path.join(ROOT, "data", "sweeps", "*.csv")))
+    assert len(tables) >= 7
+    for table in tables:
+        scenario = os.path.basename(table).split("_")[0].split(".")[0]
+        assert scenario in SCENARIOS, table
+        for run in run_tables.read_table(table):
+            assert check_run(scenario, run, str(tmp_path / f"{run.name}.h5")) is None, (table, run.line)
+    bad = run_tables.TableRun("x", 2, ["--velocity", "2000"])
+    assert "outside the plausible range" in check_run("impact", bad, str(tmp_path / "x.h5"))
+    fig5 = run_tables.read_table(os.path.join(ROOT, "data", "sweeps", "impact_fig5.csv"))
+    assert len({(r.values["rs"], r.values["ov"]) for r in fig5 if r.values["plane"] == "no"}) == 12
+    for sweep in ("fig6a", "fig6b"):        # eq. 10 from a few mm³ to well above 20 mm³
+        rows = run_tables.read_table(os.path.join(ROOT, "data", "sweeps", f"impact_{sweep}.csv"))
+        volumes = [ImpactInputs(rs=float(r.values["rs"]) * 1e-3, ov=float(r.values["ov"]),
+                                velocity=float(r.values["velocity"]),
+                                hardness=float(r.values["hardness"]) * 1e9).theory_volume() * 1e9 for r in rows]
+        assert len(rows) == 84 and min(volumes) < 5 and max(volumes) > 40
+
+
+def test_a_complete_file_with_the_same_arguments_is_done_with_others_a_conflict(tmp_path, monkeypatch):
+    run = dask_runner.SweepRun("a", "impact.py", ["--rs", "0.25", "--velocity", "20"], str(tmp_path / "a.h5"))
+    assert dask_runner.resume_state(run) == "todo"
+    (tmp_path / "a.h5").write_bytes(b"truncated")
+    assert dask_runner.resume_state(run) == "todo"
+    monkeypatch.setattr(sys, "argv", ["impact.py", "--rs", "0.25", "--velocity", "2e+01", "--quiet",
+                                      "--threads", "2", "--out", run.path, "--force"])
+    write_results(run.path, {"x": [1.0]}, inputs={})
+    assert dask_runner.resume_state(run) == "done"            # same values; --quiet, --threads, --out ignored
+    other = dask_runner.SweepRun("a", "impact.py", ["--rs", "0.15", "--velocity", "20"], run.path)
+    state = dask_runner.resume_state(other)
+    assert state.startswith("conflict") and "--rs 0.25 in the file, 0.15 in the table" in state
+
+
+def test_a_run_locked_by_a_live_process_is_left_to_it(tmp_path):
+    run = dask_runner.SweepRun("a", "x.py", [], str(tmp_path / "a.h5"))
+    lock = tmp_path / "a.lock"
+    lock.write_text(f"{os.uname().nodename} {os.getpid()}\n")     # this process is alive
+    assert dask_runner.run_one(run)["status"] == "skipped"
+    lock.write_text(f"{os.uname().nodename} 999999999\n")         # a stale lock of a killed sweep
+    assert dask_runner._claim(run) == str(lock)
+
+
+def _fake_scenario(tmp_path):
+    """A stand-in for a scenario script: writes a complete run file, or fails with a message."""
+    path = tmp_path / "fake.py"
+    path.write_text(f"import sys\nsys.path.insert(0, {os.path.join(ROOT, 'src')!r})\n"
+                    "from surfindent.io.hdf5 import write_results\n"
+                    "if '--fail' in sys.argv:\n    print('the scenario broke down'); sys.exit(3)\n"
+                    "write_results(sys.argv[sys.argv.index('--out') + 1], {'x': [1.0]}, inputs={})\n")
+    return str(path)
+
+
+def test_a_failed_run_is_reported_with_its_log_and_the_others_finish(tmp_path):
+    script = _fake_scenario(tmp_path)
+    runs = [dask_runner.SweepRun(n, script, args, str(tmp_path / f"{n}.h5"))
+            for n, args in (("a", []), ("b", ["--fail"]), ("c", []))]
+    lines = []
+    with dask_runner.local_client(2) as client:
+        results = {r["name"]: r for r in dask_runner.run_all(runs, client, out=lines.append)}
+    assert results["a"]["status"] == results["c"]["status"] == "ok"
+    assert is_complete(runs[0].path) and is_complete(runs[2].path) and not os.path.exists(runs[1].path)
+    error = results["b"]["error"]
+    assert "exit status 3" in error and "the scenario broke down" in error and runs[1].log in error
+    assert lines[-1].startswith("finished") and "2 ran, 0 skipped, 1 failed (b)" in lines[-1]
+    assert any("[3/3]" in line and "2 done, 1 failed, 0 left" in line for line in lines)
+    assert not glob.glob(str(tmp_path / "*.lock"))
+
+
+def _sweep(*args, env=None):
+    return subprocess.Popen([sys.executable, SWEEP, *args], env=env or dict(os.environ, YADE_PREFIX=PREFIX),
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+
+@pytest.mark.yade
+def test_a_local_sweep_opens_no_port_in_its_runs_gives_a_direct_runs_result_and_resumes(tmp_path):
+    """Watched in the socket table while it runs: the scenario processes listen on no port, the
+    sweep itself (dask's status pages) only on 127.0.0.1; a run of the sweep equals the same
+    command run by hand; the sweep run again has nothing to do; a changed row is refused."""
+    table, out = _table(tmp_path, TINY), tmp_path / "runs"
+    proc = _sweep(table, "--scenario", "impact", "--out", str(out), "--jobs", "2")
+    own, runs_seen, children = [], [], set()
+    while proc.poll() is None:
+        own += listening_sockets(proc.pid)
+        for pid in descendants(proc.pid):
+            children.add(pid)
+            runs_seen += listening_sockets(pid)
+        time.sleep(0.05)
+    log = proc.stdout.read()
+    assert proc.returncode == 0, log
+    assert len(children) >= 2, "the scenario processes were watched while they ran"
+    assert not runs_seen
+    assert own and all(a.startswith("127.0.0.1:") for a in own), own
+    assert "2 ran, 0 skipped, 0 failed" in log
+    direct = tmp_path / "direct.h5"
+    subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "impact.py"), "--rs", "0.25", "--velocity", "5",
+                    "--out", str(direct)], env=dict(os.environ, YADE_PREFIX=PREFIX), check=True, capture_output=True)
+    same = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "same_results.py"), str(out / "slow.h5"),
+                           str(direct)], capture_output=True, text=True)
+    assert same.returncode == 0, same.stdout
+    again = _sweep(table, "--scenario", "impact", "--out", str(out), "--jobs", "2")
+    assert again.wait() == 0 and "2 already complete, 0 to do" in again.stdout.read()
+    changed = _table(tmp_path, TINY.replace("slow,0.25,5", "slow,0.25,6"), "changed.csv")
+    refused = _sweep(changed, "--scenario", "impact", "--out", str(out))
+    text = refused.stdout.read()
+    assert refused.wait() == 2 and "--velocity 5.0 in the file, 6.0 in the table" in text and "--force" in text
+
+
+@pytest.mark.yade
+def test_a_sweep_runs_on_a_scheduler_and_two_workers_started_by_hand(tmp_path):
+    """As the README's cluster section: ``dask scheduler`` and two ``dask worker`` processes
+    (on 127.0.0.1 here), the sweep given the scheduler's address."""
+    env = dict(os.environ, YADE_PREFIX=PREFIX, PYTHONPATH=os.path.join(ROOT, "src"))
+    info = tmp_path / "scheduler.json"
+    started = [subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
+                                 "--port", "0", "--no-dashboard", "--scheduler-file", str(info)], env=env,
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+    try:
+        deadline = time.time() + 60
+        while not info.exists() and time.time() < deadline:
+            time.sleep(0.2)
+        for _ in range(2):
+            started.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", "--nthreads", "1",
+                                             "--host", "127.0.0.1", "--no-dashboard", "--scheduler-file", str(info)],
+                                            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        import json
+        address = json.loads(info.read_text())["address"]
+        from distributed import Client
+        with Client(address, timeout="60s") as client:
+            client.wait_for_workers(2, timeout=60)
+        out = tmp_path / "runs"
+        proc = _sweep(_table(tmp_path, TINY), "--scenario", "impact", "--out", str(out), "--scheduler", address)
+        log = proc.communicate(timeout=600)[0]
+        assert proc.returncode == 0, log
+        assert f"on {address.rsplit(':', 1)[0]}" in log, "the runs ran on the workers"
+        assert is_complete(str(out / "slow.h5")) and is_complete(str(out / "fast.h5"))
+    finally:
+        for p in started[::-1]:
+            p.terminate()
+            p.wait(timeout=30)
