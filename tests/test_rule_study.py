@@ -15,9 +15,8 @@ def test_a_row_read_back_from_its_csv_has_the_key_it_was_run_with():
     """The resume logic: a row written to the CSV (floats as text, "20.0") is recognised as done."""
     for t in rule_study.COLUMNS:
         for row in rule_study.rows(t):
-            text = {k: str(v) for k, v in row.items()}
-            back = {k: (v if k in ("rule", "sweep") else float(v)) for k, v in text.items()}
-            assert rule_study.key(back) == rule_study.key(row)
+            text = dict({k: str(v) for k, v in row.items()}, iv_mm3="1.5", wall_s="2.0")   # + result columns
+            assert rule_study.key_of_csv_row(text) == rule_study.key(row)
 
 
 def test_figures_select_csv_rows_by_number_not_by_spelling():

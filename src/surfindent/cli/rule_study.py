@@ -45,9 +45,7 @@ def main(argv: list) -> int:
         return 0
     todo = []
     for t in args.tables:
-        have = {rule_study.key({k: (float(v) if k != "rule" and k != "sweep" else v) for k, v in r.items()
-                                if k in ("rule", "sweep", "velocity_m_s", "hardness_GPa", "angle_deg", "load_N")})
-                for r in read_rows(paths[t])}
+        have = {rule_study.key_of_csv_row(r) for r in read_rows(paths[t])}
         todo += [(t, row) for row in rule_study.rows(t) if rule_study.key(row) not in have]
     print(f"{len(todo)} runs to do", flush=True)
     if args.what == "list":

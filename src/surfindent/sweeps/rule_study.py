@@ -37,6 +37,10 @@ COLUMNS = {
 }
 
 
+KEY_COLUMNS = ("rule", "sweep", "velocity_m_s", "hardness_GPa", "angle_deg", "load_N")   # what identifies a row
+TEXT_KEYS = ("rule", "sweep")
+
+
 def rows(table: str) -> list:
     """The rows of a table, as dicts of their defining columns (rule, and the swept values).
 
@@ -89,8 +93,22 @@ def key(row: dict) -> tuple:
     -------
     tuple of str
     """
-    return tuple(f"{row[k]:g}" if isinstance(row[k], float) else str(row[k])
-                 for k in ("rule", "sweep", "velocity_m_s", "hardness_GPa", "angle_deg", "load_N") if k in row)
+    return tuple(f"{row[k]:g}" if isinstance(row[k], float) else str(row[k]) for k in KEY_COLUMNS if k in row)
+
+
+def key_of_csv_row(row: dict) -> tuple:
+    """:func:`key` of a row read back from its CSV (numbers as text, ``"20.0"``).
+
+    Parameters
+    ----------
+    row : dict
+        Column -> text, as :func:`surfindent.io.tables.read_csv` gives it.
+
+    Returns
+    -------
+    tuple of str
+    """
+    return key({k: (v if k in TEXT_KEYS else float(v)) for k, v in row.items() if k in KEY_COLUMNS})
 
 
 def run_row(table: str, row: dict) -> dict:
