@@ -199,9 +199,9 @@ class ReferenceRule:
                     return True
         return False
 
-    def _original_flow(self, k, b, fn, threshold, dt, n, plate) -> float:
-        """The original rule for sphere k (body b, normal load fn): sets its flags, returns its
-        flow speed along the normal (displacement / dt)."""
+    def _original_flow(self, k, b, force, threshold, dt, n, plate) -> float:
+        """The original rule for sphere k (body b, summed contact force ``force``, a Vector3 [N]):
+        sets its flags, returns its flow speed along the normal (displacement / dt)."""
         from yade import O
         i = self.ids[k]
         fastest, pressing, indenter = 0.0, -math.inf, None
@@ -227,8 +227,8 @@ class ReferenceRule:
             away = away - away.dot(n) * n
             if v_plane.dot(away) > 0:
                 delta = v_plane.norm() * dt
-        f = O.forces.f(i)
-        tangent = (f - f.dot(n) * n).norm()
+        fn = force.dot(n)
+        tangent = (force - fn * n).norm()
         vertical = fn > area_factor * threshold
         lateral = delta > 0 and tangent > area_factor * self.lateral_coefficient * threshold
         self.yield_flags[k] = int(vertical or lateral)
@@ -267,10 +267,11 @@ class ReferenceRule:
                 self.load[k] = 0.0
                 self.flow_speed[k] = 0.0
                 continue
-            f = O.forces.f(i).dot(n)
+            force = O.forces.f(i)
+            f = force.dot(n)
             self.load[k] = f
             if self.rule == "original":
-                flowed = self._original_flow(k, b, f, threshold, dt, n, plate)
+                flowed = self._original_flow(k, b, force, threshold, dt, n, plate)
             else:
                 self.yield_flags[k] = int(f > threshold)
                 flowed = 0.0
