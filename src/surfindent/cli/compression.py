@@ -49,6 +49,7 @@ def parse(argv: list) -> tuple:
     options.add_rule(ap)
     outputs.add_output(ap, None, "HDF5 output", "out/compression/<run>.h5")
     ap.add_argument("--plot", default=None, help="PNG figure of the run (default: none)")
+    options.add_vtk(ap)
     options.add_checkpoints(ap, 20000)
     ap.add_argument("--keep-checkpoint", action="store_true", help="keep the checkpoint after a finished run")
     options.add_quiet(ap)
@@ -74,6 +75,8 @@ def parse(argv: list) -> tuple:
     outputs.check_output(ap, args.out, args.force)
     if args.plot:
         outputs.check_output(ap, args.plot, True, "--plot")
+    args.vtk_request = options.vtk_request(ap, args, os.path.splitext(os.path.basename(args.out))[0],
+                                           resumes=checkpoint.saved_step(args.checkpoint_dir) is not None)
     return args, inputs
 
 
@@ -137,6 +140,7 @@ def main(argv: list) -> int:
         save(inputs.sample, made, prep)
     start = time.time()
     run = compression.Compression(inputs, checkpoint_dir=args.checkpoint_dir, checkpoint_every=args.checkpoint_every,
+                                  vtk=args.vtk_request,
                                   progress=None if args.quiet else lambda p: print(progress_line(p), flush=True))
     outputs.announce_checkpoints(args.out, args.checkpoint_dir, run.key())
     run.run()
@@ -153,5 +157,7 @@ def main(argv: list) -> int:
         from ..reports.compression_figures import compression_run
         compression_run(args.out, args.plot)
         print(f"figure: {args.plot}")
+    if args.vtk_request:
+        print(options.vtk_line(run.vtk_output))
     print(f"results: {args.out}")
     return 0

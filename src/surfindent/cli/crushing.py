@@ -51,6 +51,7 @@ def parse(argv: list) -> tuple:
     options.add_rule(ap)
     outputs.add_output(ap, None, "HDF5 output", "out/crushing/<run>.h5")
     ap.add_argument("--plot", default=None, help="PNG of Fig. 14 for this run (default: none)")
+    options.add_vtk(ap)
     options.add_checkpoints(ap, 50000)
     ap.add_argument("--keep-checkpoint", action="store_true", help="keep the checkpoint after a finished run")
     options.add_quiet(ap)
@@ -76,6 +77,8 @@ def parse(argv: list) -> tuple:
     outputs.check_output(ap, args.out, args.force)
     if args.plot:
         outputs.check_output(ap, args.plot, True, "--plot")
+    args.vtk_request = options.vtk_request(ap, args, os.path.splitext(os.path.basename(args.out))[0],
+                                           resumes=checkpoint.saved_step(args.checkpoint_dir) is not None)
     return args, inputs
 
 
@@ -133,6 +136,7 @@ def main(argv: list) -> int:
     start = time.time()
     target = inputs.target_force
     run = crushing.Crushing(inputs, checkpoint_dir=args.checkpoint_dir, checkpoint_every=args.checkpoint_every,
+                            vtk=args.vtk_request,
                             progress=None if args.quiet else lambda p: print(progress_line(p, target), flush=True))
     outputs.announce_checkpoints(args.out, args.checkpoint_dir, run.key())
     run.run()
@@ -150,5 +154,7 @@ def main(argv: list) -> int:
         from ..reports.crushing_figures import fig14
         fig14([read_run(args.out)], args.plot)
         print(f"figure: {args.plot}")
+    if args.vtk_request:
+        print(options.vtk_line(run.vtk_output))
     print(f"results: {args.out}")
     return 0

@@ -1,7 +1,8 @@
 """``scripts/impact.py``: normal impact of a steel sphere on the indentable surface (paper Sec. 3.2-3.3).
 
 Writes an HDF5 file (path-force curve, I_V(t), A_y(t), final plastic depth of every grid
-sphere with x, y, all inputs and versions) and, with --plot, a PNG of the run.
+sphere with x, y, all inputs and versions), with --plot a PNG of the run, and with --vtk
+the VTK files for ParaView (:mod:`surfindent.dem.vtk_output`).
 """
 import os
 import time
@@ -40,6 +41,7 @@ def parse(argv: list) -> tuple:
     options.add_threads(ap)
     outputs.add_output(ap, os.path.join(OUT, "impact.h5"))
     ap.add_argument("--plot", default=None, help="PNG figure of the run (default: none)")
+    options.add_vtk(ap)
     args = ap.parse_args(argv)
     try:
         inputs = impact.ImpactInputs(rs=args.rs, ov=args.ov, velocity=args.velocity, hardness=args.hardness,
@@ -52,6 +54,7 @@ def parse(argv: list) -> tuple:
     outputs.check_output(ap, args.out, args.force)
     if args.plot:
         outputs.check_output(ap, args.plot, True, "--plot")
+    args.vtk_request = options.vtk_request(ap, args, os.path.splitext(os.path.basename(args.out))[0])
     return args, inputs
 
 
@@ -76,7 +79,7 @@ def main(argv: list) -> int:
     def progress(it, rec):
         print(f"step {it}: displacement {rec['displacement'][-1] * 1e3:.4f} mm, force {rec['force'][-1]:.4g} N, "
               f"I_V {rec['indentation_volume'][-1] * 1e9:.4g} mm³", flush=True)
-    result = impact.run(inputs, progress=None if args.quiet else progress)
+    result = impact.run(inputs, progress=None if args.quiet else progress, vtk=args.vtk_request)
     wall = time.time() - start
     theory = inputs.theory_volume() if inputs.plastic else None
     write_results(args.out, {k: result[k] for k in CURVES}, inputs=impact.inputs_dict(inputs),
@@ -104,5 +107,7 @@ def main(argv: list) -> int:
         os.makedirs(os.path.dirname(os.path.abspath(args.plot)), exist_ok=True)
         impact_run(result, inputs, args.plot, theory)
         print(f"figure: {args.plot}")
+    if args.vtk_request:
+        print(options.vtk_line(result["vtk_output"]))
     print(f"results: {args.out}")
     return 0

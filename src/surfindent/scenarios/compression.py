@@ -29,7 +29,7 @@ from dataclasses import asdict
 
 import numpy as np
 
-from ..dem import checkpoint, hooks
+from ..dem import checkpoint, hooks, vtk_output
 from ..dem.contacts import overlap_ratios, surface_contacts
 from ..dem.engines import find_engine
 from ..io.readers import read_sample
@@ -71,6 +71,10 @@ class Compression:
     probe : callable, optional
         ``probe(surface)``, called after every step (plastic mode; for studies, not with
         checkpoints: a resumed run has no probe).
+    vtk : VtkRequest, optional
+        VTK files for ParaView (:mod:`surfindent.dem.vtk_output`): every ``vtk.every`` steps
+        and at the end; the plate is ``grid``, the grains the sample's. Not part of the
+        checkpoint key: a run resumes with or without it.
 
     Attributes
     ----------
@@ -78,11 +82,15 @@ class Compression:
         The built scene (after :meth:`run` starts).
     resumed_from : int or None
         The step the run resumed from, if it did.
+    vtk_output : VtkOutput or None
+        The VTK writer (after :meth:`run` starts, with ``vtk``).
     """
 
     def __init__(self, inputs: CompressionInputs, checkpoint_dir: str = None, checkpoint_every: int = 20_000,
-                 progress=None, progress_every_s: float = 30.0, probe=None):
+                 progress=None, progress_every_s: float = 30.0, probe=None, vtk: vtk_output.VtkRequest = None):
         self.inputs = inputs
+        self.vtk = vtk
+        self.vtk_output = None
         self.smp = read_sample(inputs.sample)
         self.sand = SANDS[self.smp.sand]
         self.d43 = volume_mean_diameter(self.smp.radii)
@@ -115,23 +123,28 @@ class Compression:
                              init_run=False)]
             if self.probe is not None and self.sc.surface is not None:
                 O.engines = O.engines + [hooks.runner("compression_probe", lambda: self.probe(self.sc.surface))]
+        vtk_output.attach("compression_vtk", self.vtk_output)   # also takes out one a checkpoint holds
 
     def _start(self):
         from yade import O
         saved = checkpoint.latest(self.checkpoint_dir, self.key()) if self.checkpoint_dir else None
         self.sc = build(self.inputs, self.smp)    # ids are deterministic: rebuild to know them
+        if self.vtk is not None:
+            plates = [vtk_output.Plate("grid", self.sc.grid_ids, self.sc.surface)] if self.sc.grid_ids else []
+            self.vtk_output = vtk_output.VtkOutput(self.vtk, plates, lambda: self.sc.grain_ids)
         if saved is None:
             plane = O.bodies[self.sc.plane_id]
             self.state = dict(z0=plane.state.pos[2], speed=self._target_speed(self.smp.preload), done=False,
                               next_snapshot=0, wall_s=0.0)
             plane.state.vel = (0, 0, -self.state["speed"])
-            self._register_hooks()
-            return
-        checkpoint.load(saved.scene_file)
-        self.rec, self.snaps, self.state = saved.records, saved.snapshots, saved.state
-        self.resumed_from = O.iter
+        else:
+            checkpoint.load(saved.scene_file)
+            self.rec, self.snaps, self.state = saved.records, saved.snapshots, saved.state
+            self.resumed_from = O.iter
+        if self.vtk_output is not None:
+            self.vtk_output.start(resumed=saved is not None)
         self._register_hooks()
-        if self.sc.surface is not None:
+        if saved is not None and self.sc.surface is not None:
             self.sc.surface.restore(self.state.get("surface", {}))
 
     def key(self) -> dict:
@@ -277,6 +290,8 @@ class Compression:
                                    indentation_volume=self.rec["indentation_volume"][-1] if self.rec["force"] else 0.0,
                                    steps_per_s=rate, eta_s=left, elapsed_s=now - t_start))
                 t_last, it_last, path_last = now, O.iter, path
+        if self.vtk_output is not None:
+            self.vtk_output.write()
         return self
 
     def results(self) -> tuple:

@@ -25,7 +25,7 @@ from dataclasses import asdict
 
 import numpy as np
 
-from ..dem import checkpoint, hooks
+from ..dem import checkpoint, hooks, vtk_output
 from ..dem.breakage import GrainBreakage
 from ..dem.contacts import load_between, sphere_overlap_ratios, touching_pairs
 from ..dem.engines import find_engine, skip_unused_rotations
@@ -55,11 +55,22 @@ class Crushing:
         elapsed_s, fraction: load / target) every ``progress_every_s`` seconds.
     progress_every_s : float, optional
         [s].
+    vtk : VtkRequest, optional
+        VTK files for ParaView (:mod:`surfindent.dem.vtk_output`): every ``vtk.every`` steps
+        and at the end; the plates are ``bottom`` and ``top``, the grains the grain or its
+        fragments. Not part of the checkpoint key: a run resumes with or without it.
+
+    Attributes
+    ----------
+    vtk_output : VtkOutput or None
+        The VTK writer (after :meth:`run` starts, with ``vtk``).
     """
 
     def __init__(self, inputs: CrushingInputs, checkpoint_dir: str = None, checkpoint_every: int = 50_000,
-                 progress=None, progress_every_s: float = 30.0):
+                 progress=None, progress_every_s: float = 30.0, vtk: vtk_output.VtkRequest = None):
         self.inputs = inputs
+        self.vtk = vtk
+        self.vtk_output = None
         self.checkpoint_dir = checkpoint_dir
         self.checkpoint_every = checkpoint_every
         self.progress = progress
@@ -84,6 +95,7 @@ class Crushing:
                 hooks.runner("crushing_control", self._control, iter_period=steps(self.inputs.control_every)),
                 hooks.runner("crushing_breakage", self._break, iter_period=steps(self.inputs.check_every)),
                 hooks.runner("crushing_record", self._record, iter_period=steps(self.inputs.record_every))]
+        vtk_output.attach("crushing_vtk", self.vtk_output)   # also takes out one a checkpoint holds
 
     def key(self) -> dict:
         """Identity of the run for checkpoints: the inputs and the scene layout.
@@ -100,10 +112,16 @@ class Crushing:
         self.sc = build(self.inputs)
         self.breakage = GrainBreakage(self.inputs.breakage(), self.sc.grain_material,
                                       np.random.default_rng(self.inputs.seed))
+        if self.vtk is not None:
+            plates = [vtk_output.Plate("bottom", self.sc.bottom_ids, self.sc.bottom),
+                      vtk_output.Plate("top", self.sc.top_ids, self.sc.top)]
+            self.vtk_output = vtk_output.VtkOutput(self.vtk, plates, self.grain_ids)
         if saved is None:
             self.breakage.register([self.sc.grain_id])
             self.state = dict(phase="approach", speed=self.inputs.approach_speed, hold_start=None, done=False,
                               wall_s=0.0, yield_onset=None)
+            if self.vtk_output is not None:
+                self.vtk_output.start(resumed=False)
             self._register_hooks()
             self._set_speed(self.inputs.approach_speed)
             return
@@ -112,6 +130,8 @@ class Crushing:
         self.rec, self.state = saved.records, saved.state
         self.breakage.load_state_dict(saved.snapshots["breakage"])
         self.resumed_from = O.iter
+        if self.vtk_output is not None:
+            self.vtk_output.start(resumed=True)
         self._register_hooks()
         for s in (self.sc.bottom, self.sc.top):
             s.restore(self.state.get("surfaces", {}).get(s.label, {}))
@@ -211,6 +231,8 @@ class Crushing:
                                    steps_per_s=(O.iter - it_last) / max(now - t_last, 1e-9), elapsed_s=now - t_start,
                                    phase=self.state["phase"]))
                 t_last, it_last = now, O.iter
+        if self.vtk_output is not None:
+            self.vtk_output.write()
         return self
 
     def measures(self) -> dict:

@@ -22,7 +22,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from ..dem import hooks, masks
+from ..dem import hooks, masks, vtk_output
 from ..dem.bodies import add_grid, frict_mat
 from ..dem.engines import engines
 from ..dem.reference_rule import DEFAULT_LATERAL_COEFFICIENT, DEFAULT_MOTION, DEFAULT_RULE
@@ -213,7 +213,7 @@ def build(inputs: ImpactInputs) -> tuple:
     return grid_ids, ball_id, surface, a_s
 
 
-def run(inputs: ImpactInputs, progress=None, probe=None) -> dict:
+def run(inputs: ImpactInputs, progress=None, probe=None, vtk: vtk_output.VtkRequest = None) -> dict:
     """Build and run one impact, until the indenter has rebounded.
 
     Parameters
@@ -223,6 +223,9 @@ def run(inputs: ImpactInputs, progress=None, probe=None) -> dict:
         ``progress(iteration, records)``, called every 1000 records.
     probe : callable, optional
         ``probe(surface)``, called after every step (plastic grid only; for studies).
+    vtk : VtkRequest, optional
+        VTK files for ParaView (:mod:`surfindent.dem.vtk_output`): every ``vtk.every`` steps
+        and at the end; the plate is ``grid``, the grain the indenter.
 
     Returns
     -------
@@ -232,7 +235,8 @@ def run(inputs: ImpactInputs, progress=None, probe=None) -> dict:
         ``x``, ``y`` [m] and ``final_depth`` [m]; scalars area_per_sphere [m²], dt [s], steps,
         mass [kg], n_spheres, plastic_work [J], and :data:`MEASURES`: rebound_speed [m/s],
         rebound_angle [deg from the normal, positive along +x], crater_length, crater_width,
-        crater_depth [m] (:func:`~surfindent.models.craters.crater_extent`).
+        crater_depth [m] (:func:`~surfindent.models.craters.crater_extent`); with ``vtk``,
+        ``vtk_output`` (the :class:`~surfindent.dem.vtk_output.VtkOutput`).
     """
     from yade import O
     grid_ids, ball_id, surface, a_s = build(inputs)
@@ -260,9 +264,17 @@ def run(inputs: ImpactInputs, progress=None, probe=None) -> dict:
     O.engines = O.engines + [hooks.runner("impact_recorder", record, iter_period=inputs.record_every)]
     if probe is not None and surface is not None:
         O.engines = O.engines + [hooks.runner("impact_probe", lambda: probe(surface))]
+    writer = None
+    if vtk is not None:
+        plates = [vtk_output.Plate("grid", grid_ids, surface)] if grid_ids else []
+        writer = vtk_output.VtkOutput(vtk, plates, lambda: [ball_id])
+        writer.start(resumed=False)
+        vtk_output.attach("impact_vtk", writer)
     O.run(inputs.max_steps, True)
     if not status["done"]:
         raise RuntimeError(f"impact did not end within {inputs.max_steps} steps")
+    if writer is not None:
+        writer.write()
     out = {k: np.array(v) for k, v in rec.items()}
     xy = np.array([[O.bodies[i].state.pos[0], O.bodies[i].state.pos[1]] for i in grid_ids]).reshape(-1, 2)
     st = surface.state() if surface is not None else None
@@ -272,6 +284,8 @@ def run(inputs: ImpactInputs, progress=None, probe=None) -> dict:
                rebound_speed=float(ball.state.vel.norm()),
                rebound_angle=math.degrees(math.atan2(ball.state.vel[0], ball.state.vel[2])))
     out.update(crater_extent(out["x"], out["y"], out["final_depth"]))
+    if writer is not None:
+        out["vtk_output"] = writer
     return out
 
 
