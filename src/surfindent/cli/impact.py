@@ -91,9 +91,8 @@ def main(argv: list) -> int:
     print(f"{result['n_spheres']} grid spheres, {result['steps']} steps of {result['dt']:.3g} s, {wall:.1f} s wall")
     print(f"max force {result['force'].max():.4g} N, max displacement {result['displacement'].max() * 1e3:.4f} mm")
     if inputs.angle:
-        c = result
-        print(f"crater {c['crater_length'] * 1e3:.3f} mm long, {c['crater_width'] * 1e3:.3f} mm wide, "
-              f"{c['crater_depth'] * 1e3:.4f} mm deep; rebound {result['rebound_speed']:.3g} m/s at "
+        print(f"crater {result['crater_length'] * 1e3:.3f} mm long, {result['crater_width'] * 1e3:.3f} mm wide, "
+              f"{result['crater_depth'] * 1e3:.4f} mm deep; rebound {result['rebound_speed']:.3g} m/s at "
               f"{result['rebound_angle']:.1f} deg from the normal")
     if theory is not None:
         iv = result["indentation_volume"][-1]

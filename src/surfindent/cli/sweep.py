@@ -69,15 +69,15 @@ def main(argv: list) -> int:
                         "on dask.distributed, locally or through a running scheduler; resumable.")
     ap.add_argument("table", help="CSV (columns: the scenario's options without dashes, in its units; 'name' "
                                   "names the run) or a yade-batch table; the paper's are in data/sweeps/")
-    ap.add_argument("--scenario", required=True, choices=tuple(SCENARIOS), help="the scenario of every row")
-    ap.add_argument("--out", required=True, help="folder of the run files <name>.h5 and their logs")
+    ap.add_argument("--scenario", required=True, choices=tuple(SCENARIOS), help="the scenario of every row (required)")
+    ap.add_argument("--out", required=True, help="folder of the run files <name>.h5 and their logs (required)")
     where = ap.add_mutually_exclusive_group()
     where.add_argument("--jobs", type=int, default=None,
                        help="runs at a time on this machine (a local dask cluster; default: the cores, "
                             f"{os.cpu_count() or 1})")
     where.add_argument("--scheduler", default=None,
                        help="address of a running dask scheduler (tcp://HOST:8786, or tls://…); its workers "
-                            "need this repository and --out at the same paths")
+                            "need this repository and --out at the same paths (default: none, a local cluster)")
     ap.add_argument("--only", nargs="+", default=None, metavar="PATTERN",
                     help="run only the rows whose name matches one of these patterns (shell-style: "
                          "'GB_full_rs0.25_*'; default all)")
