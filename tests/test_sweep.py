@@ -127,7 +127,7 @@ def _fake_scenario(tmp_path):
 
 def test_a_failed_run_is_reported_with_its_log_and_the_others_finish(tmp_path):
     script = _fake_scenario(tmp_path)
-    runs = [dask_runner.SweepRun(n, script, args, str(tmp_path / f"{n}.h5"))
+    runs = [dask_runner.SweepRun(n, script, args, str(tmp_path / "new folder" / f"{n}.h5"))
             for n, args in (("a", []), ("b", ["--fail"]), ("c", []))]
     lines = []
     with dask_runner.local_client(2) as client:
@@ -138,7 +138,7 @@ def test_a_failed_run_is_reported_with_its_log_and_the_others_finish(tmp_path):
     assert "exit status 3" in error and "the scenario broke down" in error and runs[1].log in error
     assert lines[-1].startswith("finished") and "2 ran, 0 skipped, 1 failed (b)" in lines[-1]
     assert any("[3/3]" in line and "2 done, 1 failed, 0 left" in line for line in lines)
-    assert not glob.glob(str(tmp_path / "*.lock"))
+    assert not glob.glob(str(tmp_path / "new folder" / "*.lock"))
 
 
 def _sweep(*args, env=None):

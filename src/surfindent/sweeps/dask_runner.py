@@ -169,11 +169,11 @@ def run_one(run: SweepRun) -> dict:
     result = dict(name=run.name, status="skipped", seconds=0.0, error=None, worker=_worker_address())
     if resume_state(run) == "done":
         return result
+    os.makedirs(os.path.dirname(run.path), exist_ok=True)
     lock = _claim(run)
     if lock is None:
         return result
     try:
-        os.makedirs(os.path.dirname(run.path), exist_ok=True)
         start = time.time()
         with open(run.log, "w") as f:
             rc = subprocess.run(run.command(), stdout=f, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL).returncode
