@@ -72,9 +72,7 @@ def parse(argv: list) -> tuple:
         args.out = os.path.join(OUT, "compression", run_name(inputs, args.sand, args.preset) + ".h5")
     if args.checkpoint_dir is None:
         args.checkpoint_dir = os.path.splitext(args.out)[0] + ".ckpt"
-    outputs.check_output(ap, args.out, args.force)
-    if args.plot:
-        outputs.check_output(ap, args.plot, True, "--plot")
+    outputs.check_run_outputs(ap, args)
     args.vtk_request = options.vtk_request(ap, args, os.path.splitext(os.path.basename(args.out))[0],
                                            resumes=checkpoint.saved_step(args.checkpoint_dir) is not None)
     return args, inputs

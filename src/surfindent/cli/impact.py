@@ -51,9 +51,7 @@ def parse(argv: list) -> tuple:
                                      lateral_coefficient=args.lateral_coefficient, angle=args.angle)
     except ValueError as e:
         ap.error(str(e))
-    outputs.check_output(ap, args.out, args.force)
-    if args.plot:
-        outputs.check_output(ap, args.plot, True, "--plot")
+    outputs.check_run_outputs(ap, args)
     args.vtk_request = options.vtk_request(ap, args, os.path.splitext(os.path.basename(args.out))[0])
     return args, inputs
 

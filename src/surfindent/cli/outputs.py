@@ -59,6 +59,20 @@ def check_output(ap, path: str, force: bool, option: str = "--out") -> None:
         ap.error(f"{option} {path} cannot be written: {e.strerror or e}")
 
 
+def check_run_outputs(ap, args) -> None:
+    """:func:`check_output` for a run's ``--out`` (replaced only with ``--force``) and its ``--plot`` if given.
+
+    Parameters
+    ----------
+    ap : argparse.ArgumentParser
+    args : argparse.Namespace
+        With ``out``, ``force`` and ``plot``.
+    """
+    check_output(ap, args.out, args.force)
+    if args.plot:
+        check_output(ap, args.plot, True, "--plot")
+
+
 def announce_checkpoints(out: str, own: str = None, key: dict = None) -> None:
     """Say, at the start of a run, that it resumes, and which other runs beside it never finished.
 

@@ -47,9 +47,7 @@ def parse(argv: list) -> tuple:
                                        implementation=args.implementation)
     except ValueError as e:
         ap.error(str(e))
-    outputs.check_output(ap, args.out, args.force)
-    if args.plot:
-        outputs.check_output(ap, args.plot, True, "--plot")
+    outputs.check_run_outputs(ap, args)
     return args, inputs
 
 
