@@ -184,11 +184,11 @@ bool SurfaceIndentationEngine::colliderRanThisStep() const
 	return false;
 }
 
-// Original rule (Capozza & Hanley 2022) for sphere k with normal load fn: sets its yield and
+// Original rule (Capozza & Hanley 2022) for sphere k with summed contact force `force`: sets its yield and
 // lateral flags and returns its flow speed along the normal (displacement / dt); fastest is
 // the fastest approach speed of its partners (as in the adapted rule). The geometry is that
 // of the partner pressing hardest along the normal (the rule's single indenter).
-Real SurfaceIndentationEngine::originalRuleFlow(long k, const shared_ptr<Body>& b, Real fn, Real threshold, Real dt, Real& fastest)
+Real SurfaceIndentationEngine::originalRuleFlow(long k, const shared_ptr<Body>& b, const Vector3r& force, Real threshold, Real dt, Real& fastest)
 {
 	const BodyContainer& bodies = *scene->bodies;
 	const Body::id_t     id     = b->getId();
@@ -225,8 +225,8 @@ Real SurfaceIndentationEngine::originalRuleFlow(long k, const shared_ptr<Body>& 
 		away -= away.dot(normal) * normal;
 		if (vPlane.dot(away) > 0) delta = vPlane.norm() * dt;
 	}
-	const Vector3r f        = scene->forces.getForce(id);
-	const Real     tangent  = (f - f.dot(normal) * normal).norm();
+	const Real     fn       = force.dot(normal);
+	const Real     tangent  = (force - fn * normal).norm();
 	const bool     vertical = fn > areaFactor * threshold;
 	const bool     lateral  = delta > 0 && tangent > areaFactor * lateralCoefficient * threshold;
 	yieldFlags[k]           = vertical || lateral ? 1 : 0;
@@ -282,11 +282,12 @@ void SurfaceIndentationEngine::action()
 			continue;
 		}
 		const bool movedLastStep = flowSpeed[k] != 0 || yieldFlags[k];
-		const Real f             = scene->forces.getForce(id).dot(normal);
+		const Vector3r force     = scene->forces.getForce(id);
+		const Real     f         = force.dot(normal);
 		load[k]                  = f;
 		Real flowed              = 0; // plastic flow speed along the inward normal
 		Real fastest             = 0;
-		if (original) flowed = originalRuleFlow(k, bodies[id], f, threshold, dt, fastest);
+		if (original) flowed = originalRuleFlow(k, bodies[id], force, threshold, dt, fastest);
 		else
 			yieldFlags[k] = (f > threshold) ? 1 : 0;
 		if (yieldFlags[k]) {

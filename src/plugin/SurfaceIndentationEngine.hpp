@@ -24,7 +24,7 @@ private:
 	void     accountDtChange(long k, Real newDt, Real& work);
 	void     keepBoundsMobile(const shared_ptr<Body>& b) const;
 	bool     colliderRanThisStep() const;
-	Real     originalRuleFlow(long k, const shared_ptr<Body>& b, Real fn, Real threshold, Real dt, Real& fastest);
+	Real     originalRuleFlow(long k, const shared_ptr<Body>& b, const Vector3r& force, Real threshold, Real dt, Real& fastest);
 
 public:
 	enum { MOTION_VELOCITY = 0, MOTION_POSITION = 1 };
