@@ -6,7 +6,9 @@ skipped, one with other arguments refused; a failed run is reported with its log
 others finish; the scenario processes of a sweep listen on no port; the same table runs on
 a ``dask scheduler`` with two ``dask worker`` processes started by hand.
 """
+import contextlib
 import glob
+import json
 import os
 import subprocess
 import sys
@@ -106,6 +108,22 @@ def test_a_complete_file_with_the_same_arguments_is_done_with_others_a_conflict(
     assert state.startswith("conflict") and "--rs 0.25 in the file, 0.15 in the table" in state
 
 
+def test_a_tls_scheduler_without_dasks_tls_settings_is_refused_in_one_line(tmp_path):
+    """dask itself fails with a TypeError traceback when it connects; the sweep says what to set."""
+    env = {k: v for k, v in os.environ.items() if not k.startswith("DASK_")}
+    p = subprocess.run([sys.executable, SWEEP, _table(tmp_path, TINY), "--scenario", "impact", "--out",
+                        str(tmp_path / "runs"), "--scheduler", "tls://127.0.0.1:1"], env=env, capture_output=True,
+                       text=True, timeout=120)
+    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, p.stderr
+    assert "DASK_DISTRIBUTED__COMM__TLS__CA_FILE" in p.stderr and "CLIENT__KEY" in p.stderr
+    ok = dict(env, DASK_DISTRIBUTED__COMM__TLS__CA_FILE="ca.pem", DASK_DISTRIBUTED__COMM__TLS__CLIENT__CERT="c.pem",
+              DASK_DISTRIBUTED__COMM__TLS__CLIENT__KEY="c.key")
+    p = subprocess.run([sys.executable, SWEEP, _table(tmp_path, TINY), "--scenario", "impact", "--out",
+                        str(tmp_path / "runs"), "--scheduler", "tls://127.0.0.1:1", "--dry-run"], env=ok,
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0 and "2 to do on scheduler tls://127.0.0.1:1" in p.stdout, p.stderr
+
+
 def test_a_run_locked_by_a_live_process_is_left_to_it(tmp_path):
     run = dask_runner.SweepRun("a", "x.py", [], str(tmp_path / "a.h5"))
     lock = tmp_path / "a.lock"
@@ -180,35 +198,65 @@ def test_a_local_sweep_opens_no_port_in_its_runs_gives_a_direct_runs_result_and_
     assert refused.wait() == 2 and "--velocity 5.0 in the file, 6.0 in the table" in text and "--force" in text
 
 
-@pytest.mark.yade
-def test_a_sweep_runs_on_a_scheduler_and_two_workers_started_by_hand(tmp_path):
-    """As the README's cluster section: ``dask scheduler`` and two ``dask worker`` processes
-    (on 127.0.0.1 here), the sweep given the scheduler's address."""
-    env = dict(os.environ, YADE_PREFIX=PREFIX, PYTHONPATH=os.path.join(ROOT, "src"))
+@contextlib.contextmanager
+def _cluster_by_hand(tmp_path, env, workers, options=()):
+    """``dask scheduler`` and ``workers`` one-thread ``dask worker`` processes on 127.0.0.1, as the
+    README's cluster section starts them; yields the scheduler's address."""
     info = tmp_path / "scheduler.json"
     started = [subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
-                                 "--port", "0", "--no-dashboard", "--scheduler-file", str(info)], env=env,
+                                 "--port", "0", "--no-dashboard", "--scheduler-file", str(info), *options], env=env,
                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
     try:
         deadline = time.time() + 60
         while not info.exists() and time.time() < deadline:
             time.sleep(0.2)
-        for _ in range(2):
+        for _ in range(workers):
             started.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", "--nthreads", "1",
-                                             "--host", "127.0.0.1", "--no-dashboard", "--scheduler-file", str(info)],
-                                            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
-        import json
-        address = json.loads(info.read_text())["address"]
-        from distributed import Client
-        with Client(address, timeout="60s") as client:
-            client.wait_for_workers(2, timeout=60)
-        out = tmp_path / "runs"
-        proc = _sweep(_table(tmp_path, TINY), "--scenario", "impact", "--out", str(out), "--scheduler", address)
-        log = proc.communicate(timeout=600)[0]
-        assert proc.returncode == 0, log
-        assert f"on {address.rsplit(':', 1)[0]}" in log, "the runs ran on the workers"
-        assert is_complete(str(out / "slow.h5")) and is_complete(str(out / "fast.h5"))
+                                             "--host", "127.0.0.1", "--no-dashboard", "--scheduler-file", str(info),
+                                             *options], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        yield json.loads(info.read_text())["address"]
     finally:
         for p in started[::-1]:
             p.terminate()
             p.wait(timeout=30)
+
+
+@pytest.mark.yade
+def test_a_sweep_runs_on_a_scheduler_and_two_workers_started_by_hand(tmp_path):
+    """The sweep given the address of a scheduler with two workers: the runs go to the workers."""
+    env = dict(os.environ, YADE_PREFIX=PREFIX, PYTHONPATH=os.path.join(ROOT, "src"))
+    with _cluster_by_hand(tmp_path, env, 2) as address:
+        out = tmp_path / "runs"
+        proc = _sweep(_table(tmp_path, TINY), "--scenario", "impact", "--out", str(out), "--scheduler", address)
+        log = proc.communicate(timeout=600)[0]
+    assert proc.returncode == 0, log
+    assert f"on {address.rsplit(':', 1)[0]}" in log, "the runs ran on the workers"
+    assert is_complete(str(out / "slow.h5")) and is_complete(str(out / "fast.h5"))
+
+
+@pytest.mark.yade
+def test_a_sweep_runs_on_a_tls_scheduler_as_the_readme_says(tmp_path):
+    """A certificate authority and one certificate made with openssl; scheduler and worker started with
+    --tls-ca-file/--tls-cert/--tls-key, the sweep given the files through dask's environment variables."""
+    def openssl(*args):
+        subprocess.run(["openssl", *args], cwd=tmp_path, check=True, capture_output=True)
+    openssl("req", "-x509", "-newkey", "rsa:2048", "-nodes", "-keyout", "ca.key", "-out", "ca.pem", "-days", "1",
+            "-subj", "/CN=surfindent test CA")
+    openssl("req", "-newkey", "rsa:2048", "-nodes", "-keyout", "node.key", "-out", "node.csr", "-subj", "/CN=node")
+    (tmp_path / "ext.cnf").write_text("subjectAltName=IP:127.0.0.1\n")
+    openssl("x509", "-req", "-in", "node.csr", "-CA", "ca.pem", "-CAkey", "ca.key", "-CAcreateserial", "-out",
+            "node.pem", "-days", "1", "-extfile", "ext.cnf")
+    ca, cert, key = (str(tmp_path / f) for f in ("ca.pem", "node.pem", "node.key"))
+    env = dict(os.environ, YADE_PREFIX=PREFIX, PYTHONPATH=os.path.join(ROOT, "src"))
+    tls = ("--protocol", "tls", "--tls-ca-file", ca, "--tls-cert", cert, "--tls-key", key)
+    with _cluster_by_hand(tmp_path, env, 1, tls) as address:
+        assert address.startswith("tls://")
+        client_env = dict(env, DASK_DISTRIBUTED__COMM__TLS__CA_FILE=ca, DASK_DISTRIBUTED__COMM__TLS__CLIENT__CERT=cert,
+                          DASK_DISTRIBUTED__COMM__TLS__CLIENT__KEY=key,
+                          DASK_DISTRIBUTED__COMM__REQUIRE_ENCRYPTION="True")
+        out = tmp_path / "runs"
+        table = _table(tmp_path, TINY.replace("slow,0.25,5,no\n", ""))
+        proc = _sweep(table, "--scenario", "impact", "--out", str(out), "--scheduler", address, env=client_env)
+        log = proc.communicate(timeout=600)[0]
+    assert proc.returncode == 0, log
+    assert "on tls://127.0.0.1" in log and is_complete(str(out / "fast.h5"))

@@ -89,6 +89,10 @@ def main(argv: list) -> int:
         ap.error("--jobs must be >= 1")
     if args.scheduler is not None and "://" not in args.scheduler:
         ap.error(f"--scheduler {args.scheduler!r} is not an address: give tcp://HOST:PORT (or tls://HOST:PORT)")
+    missing = dask_runner.missing_tls_settings(args.scheduler or "")
+    if missing:
+        ap.error(f"--scheduler {args.scheduler} needs dask's TLS settings: set {', '.join(missing)} "
+                 "(the CA file, the certificate and key of this client; README, Sweeps)")
     try:
         rows = run_tables.read_table(args.table)
     except ValueError as e:

@@ -216,6 +216,30 @@ def local_client(jobs: int) -> Iterator:
         yield client
 
 
+TLS_SETTINGS = ("ca-file", "client.cert", "client.key")      # under distributed.comm.tls in dask's configuration
+
+
+def missing_tls_settings(address: str) -> list:
+    """The TLS settings a ``tls://`` address needs that dask's configuration lacks.
+
+    Parameters
+    ----------
+    address : str
+
+    Returns
+    -------
+    list of str
+        Their environment variables (``DASK_DISTRIBUTED__COMM__TLS__CA_FILE``, …); empty for
+        another protocol or when all are set.
+    """
+    if not address.startswith("tls://"):
+        return []
+    import dask
+    import distributed  # noqa: F401  (loads distributed's configuration)
+    return ["DASK_DISTRIBUTED__COMM__TLS__" + s.replace(".", "__").replace("-", "_").upper()
+            for s in TLS_SETTINGS if not dask.config.get(f"distributed.comm.tls.{s}", None)]
+
+
 @contextlib.contextmanager
 def remote_client(address: str) -> Iterator:
     """A dask client of a running scheduler (``tcp://host:8786``; ``tls://…`` with dask's TLS settings).
