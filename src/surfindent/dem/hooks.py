@@ -35,3 +35,16 @@ def runner(name: str, fn, iter_period: int = 1, init_run: bool = True) -> "yade.
     HOOKS[name] = fn
     return PyRunner(command=f"import surfindent.dem.hooks as _h; _h.HOOKS[{name!r}]()", iterPeriod=iter_period,
                     initRun=init_run, label=name)
+
+
+def stop_after_this_step() -> None:
+    """From inside a hook: end ``O.run`` once the current step is complete.
+
+    ``O.pause()`` from inside the loop is not that: it lets ``O.run(n, True)`` return as soon
+    as it is called, while YADE's thread still runs the rest of the step's engines, so the
+    caller may read the run's records before the hooks after this one have written them
+    (a crushing run killed and resumed came out one record longer than the uninterrupted
+    one). ``O.stopAtIter`` is checked by YADE after the whole step.
+    """
+    from yade import O
+    O.stopAtIter = O.iter + 1

@@ -216,7 +216,7 @@ def run(inputs: CalibrationInputs, progress=None, probe=None) -> dict:
             if progress:
                 progress(out)
         if not levels:
-            O.pause()
+            hooks.stop_after_this_step()
 
     O.engines = O.engines + [hooks.runner("calibration_recorder", record)]
     if probe is not None:

@@ -190,7 +190,7 @@ class Compression:
             if self.state["next_snapshot"] >= len(snaps):
                 self.state["done"] = True
                 self._record()
-                O.pause()
+                hooks.stop_after_this_step()
             return
         speed = min(self._target_speed(force), 1.1 * self.state["speed"])
         remaining = target - path

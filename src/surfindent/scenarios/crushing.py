@@ -173,7 +173,7 @@ class Crushing:
             self._set_speed(0.0)
             self.state["done"] = True
             self._record()
-            O.pause()
+            hooks.stop_after_this_step()
         if self.state["yield_onset"] is None and (self.sc.bottom.num_yielding or self.sc.top.num_yielding):
             radii = np.array([O.bodies[i].shape.radius for i in self.grain_ids()])
             self.state["yield_onset"] = dict(iteration=O.iter, fragments=int(len(radii)),

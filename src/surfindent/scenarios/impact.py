@@ -257,7 +257,7 @@ def run(inputs: ImpactInputs, progress=None, probe=None, vtk: vtk_output.VtkRequ
         status["touched"] |= force != 0.0
         if status["touched"] and force == 0.0 and ball.state.vel[2] >= 0:
             status["done"] = True
-            O.pause()
+            hooks.stop_after_this_step()
         elif progress and len(rec["time"]) % 1000 == 0:
             progress(O.iter, rec)
 
