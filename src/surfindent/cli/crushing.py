@@ -51,7 +51,7 @@ def parse(argv: list) -> tuple:
     options.add_rule(ap)
     outputs.add_output(ap, None, "HDF5 output", "out/crushing/<run>.h5")
     ap.add_argument("--plot", default=None, help="PNG of Fig. 14 for this run (default: none)")
-    options.add_vtk(ap)
+    outputs.add_vtk(ap)
     options.add_checkpoints(ap, 50000)
     ap.add_argument("--keep-checkpoint", action="store_true", help="keep the checkpoint after a finished run")
     options.add_quiet(ap)
@@ -75,7 +75,7 @@ def parse(argv: list) -> tuple:
     if args.checkpoint_dir is None:
         args.checkpoint_dir = os.path.splitext(args.out)[0] + ".ckpt"
     outputs.check_run_outputs(ap, args)
-    args.vtk_request = options.vtk_request(ap, args, os.path.splitext(os.path.basename(args.out))[0],
+    args.vtk_request = outputs.vtk_request(ap, args, os.path.splitext(os.path.basename(args.out))[0],
                                            resumes=checkpoint.saved_step(args.checkpoint_dir) is not None)
     return args, inputs
 
@@ -153,6 +153,6 @@ def main(argv: list) -> int:
         fig14([read_run(args.out)], args.plot)
         print(f"figure: {args.plot}")
     if args.vtk_request:
-        print(options.vtk_line(run.vtk_output))
+        print(outputs.vtk_line(run.vtk_output))
     print(f"results: {args.out}")
     return 0

@@ -41,7 +41,7 @@ def parse(argv: list) -> tuple:
     options.add_threads(ap)
     outputs.add_output(ap, os.path.join(OUT, "impact.h5"))
     ap.add_argument("--plot", default=None, help="PNG figure of the run (default: none)")
-    options.add_vtk(ap)
+    outputs.add_vtk(ap)
     args = ap.parse_args(argv)
     try:
         inputs = impact.ImpactInputs(rs=args.rs, ov=args.ov, velocity=args.velocity, hardness=args.hardness,
@@ -52,7 +52,7 @@ def parse(argv: list) -> tuple:
     except ValueError as e:
         ap.error(str(e))
     outputs.check_run_outputs(ap, args)
-    args.vtk_request = options.vtk_request(ap, args, os.path.splitext(os.path.basename(args.out))[0])
+    args.vtk_request = outputs.vtk_request(ap, args, os.path.splitext(os.path.basename(args.out))[0])
     return args, inputs
 
 
@@ -105,6 +105,6 @@ def main(argv: list) -> int:
         impact_run(result, inputs, args.plot, theory)
         print(f"figure: {args.plot}")
     if args.vtk_request:
-        print(options.vtk_line(result["vtk_output"]))
+        print(outputs.vtk_line(result["vtk_output"]))
     print(f"results: {args.out}")
     return 0

@@ -9,14 +9,11 @@ every option. Abbreviated option names are not accepted (``--hard 2`` is an erro
 ``--hardness 2``).
 """
 import argparse
-import importlib.util
 import os
 import sys
-import tempfile
 
 from ..dem.reference_rule import DEFAULT_LATERAL_COEFFICIENT, DEFAULT_MOTION, DEFAULT_RULE, MOTIONS, RULES
 from ..dem.surface import IMPLEMENTATIONS
-from ..dem.vtk_output import VtkRequest, series_files
 from ..models.grid import CONVENTIONS
 from ..models.units import quantity
 
@@ -185,83 +182,6 @@ def add_threads(ap) -> None:
     ap.add_argument("--threads", type=positive_int, default=None,
                     help="YADE's threads; results differ with the count in the last digits (summation order) "
                          "(default $OMP_NUM_THREADS, else 1; under 'yade -jN' the launcher's N)")
-
-
-def add_vtk(ap) -> None:
-    """``--vtk DIR`` and ``--vtk-every N``: VTK files for ParaView (:mod:`surfindent.dem.vtk_output`).
-
-    Parameters
-    ----------
-    ap : argparse.ArgumentParser
-    """
-    ap.add_argument("--vtk", default=None, metavar="DIR",
-                    help="write VTK files for ParaView into DIR: the spheres (<run>-spheres-<step>.vtk) and each "
-                         "plate's depth (<run>-depth*-<step>.vtp), with their collections (.vtk.series, .pvd); "
-                         "an earlier run's files there are replaced only with --force (default: none)")
-    ap.add_argument("--vtk-every", type=positive_int, default=None, metavar="N",
-                    help="with --vtk: also every N steps (default: only at the end of the run)")
-
-
-def vtk_request(ap, args, name: str, resumes: bool = False) -> VtkRequest:
-    """The checked ``--vtk`` request, or None; a one-line error before any work on a bad one.
-
-    Refused: ``--vtk-every`` without ``--vtk``; a folder that cannot be written; a folder
-    holding the VTK files of an earlier run of this name, unless ``--force`` is given or
-    the run resumes from its checkpoint; no python3-vtk9.
-
-    Parameters
-    ----------
-    ap : argparse.ArgumentParser
-        Its ``error`` reports a refusal.
-    args : argparse.Namespace
-        With ``vtk``, ``vtk_every`` (:func:`add_vtk`) and ``force``.
-    name : str
-        The run's name (the start of the file names).
-    resumes : bool, optional
-        Whether the run goes on from a checkpoint (its files are then expected).
-
-    Returns
-    -------
-    VtkRequest or None
-    """
-    if args.vtk is None:
-        if args.vtk_every is not None:
-            ap.error("--vtk-every needs --vtk DIR")
-        return None
-    folder = os.path.abspath(args.vtk)
-    if os.path.exists(folder) and not os.path.isdir(folder):
-        ap.error(f"--vtk {folder} is a file, not a folder")
-    try:
-        os.makedirs(folder, exist_ok=True)
-        with tempfile.NamedTemporaryFile(dir=folder, prefix=".write-test-"):
-            pass
-    except OSError as e:
-        ap.error(f"--vtk {folder} cannot be written: {e.strerror or e}")
-    old = series_files(folder, name)
-    if old and not (args.force or resumes):
-        ap.error(f"--vtk {folder} holds the VTK files of a run {name} ({os.path.basename(old[0])}, ...): give "
-                 "--force to replace them, or another --vtk folder")
-    if importlib.util.find_spec("vtkmodules") is None:
-        ap.error("--vtk needs VTK's Python modules: install Debian's python3-vtk9")
-    return VtkRequest(folder, name, args.vtk_every)
-
-
-def vtk_line(output) -> str:
-    """The line a run prints about its VTK files.
-
-    Parameters
-    ----------
-    output : VtkOutput
-
-    Returns
-    -------
-    str
-        How many steps were written, the collections to open in ParaView, the write time.
-    """
-    steps, seconds = len(output.seconds), sum(output.seconds)
-    files = ", ".join(os.path.basename(p) for p in output.collection_files())
-    return (f"vtk: {steps} step{'s' if steps != 1 else ''} in {output.request.folder} (open {files}; "
-            f"{seconds / max(steps, 1):.2f} s per write)")
 
 
 def start_yade(args=None) -> None:

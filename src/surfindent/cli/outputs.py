@@ -1,16 +1,20 @@
 """Where a command writes: ``--out`` and ``--force``, the checks made before a run starts,
-the checkpoints found beside its output, and the folders of the summary commands.
+the checkpoints found beside its output, the VTK files of ``--vtk`` and the folders of the
+summary commands.
 
 An output is refused before any work when it exists (without ``--force``) or cannot be
 written; a run says at its start that it resumes a checkpoint, and names the checkpoints
 of other, unfinished runs in its folder. Summaries and figures go under ``out/`` unless a
 command is told to write into ``data/results``.
 """
+import importlib.util
 import os
 import sys
 import tempfile
 
+from ..dem.vtk_output import VtkRequest, series_files
 from ..paths import OUT, REPO, RESULTS
+from .options import positive_int
 
 
 def add_output(ap, default, what: str = "HDF5 output file", shown: str = None) -> None:
@@ -50,13 +54,26 @@ def check_output(ap, path: str, force: bool, option: str = "--out") -> None:
         ap.error(f"{option} {path} is a folder, not a file")
     if os.path.exists(path) and not force:
         ap.error(f"{option} {path} exists: give --force to replace it, or another {option}")
-    folder = os.path.dirname(path)
+    check_writable_folder(ap, os.path.dirname(path), f"{option} {path}")
+
+
+def check_writable_folder(ap, folder: str, what: str) -> None:
+    """Make ``folder`` if needed and refuse, before any work, one that cannot be written.
+
+    Parameters
+    ----------
+    ap : argparse.ArgumentParser
+        Its ``error`` reports the refusal (one line, exit status 2).
+    folder : str
+    what : str
+        The option and path the message names (``--out /x/run.h5``).
+    """
     try:
         os.makedirs(folder, exist_ok=True)
         with tempfile.NamedTemporaryFile(dir=folder, prefix=".write-test-"):
             pass
     except OSError as e:
-        ap.error(f"{option} {path} cannot be written: {e.strerror or e}")
+        ap.error(f"{what} cannot be written: {e.strerror or e}")
 
 
 def check_run_outputs(ap, args) -> None:
@@ -71,6 +88,78 @@ def check_run_outputs(ap, args) -> None:
     check_output(ap, args.out, args.force)
     if args.plot:
         check_output(ap, args.plot, True, "--plot")
+
+
+def add_vtk(ap) -> None:
+    """``--vtk DIR`` and ``--vtk-every N``: VTK files for ParaView (:mod:`surfindent.dem.vtk_output`).
+
+    Parameters
+    ----------
+    ap : argparse.ArgumentParser
+    """
+    ap.add_argument("--vtk", default=None, metavar="DIR",
+                    help="write VTK files for ParaView into DIR: the spheres (<run>-spheres-<step>.vtk) and each "
+                         "plate's depth (<run>-depth*-<step>.vtp), with their collections (.vtk.series, .pvd); "
+                         "an earlier run's files there are replaced only with --force (default: none)")
+    ap.add_argument("--vtk-every", type=positive_int, default=None, metavar="N",
+                    help="with --vtk: also every N steps (default: only at the end of the run)")
+
+
+def vtk_request(ap, args, name: str, resumes: bool = False) -> VtkRequest:
+    """The checked ``--vtk`` request, or None; a one-line error before any work on a bad one.
+
+    Refused: ``--vtk-every`` without ``--vtk``; a folder that cannot be written; a folder
+    holding the VTK files of an earlier run of this name, unless ``--force`` is given or
+    the run resumes from its checkpoint; no python3-vtk9.
+
+    Parameters
+    ----------
+    ap : argparse.ArgumentParser
+        Its ``error`` reports a refusal.
+    args : argparse.Namespace
+        With ``vtk``, ``vtk_every`` (:func:`add_vtk`) and ``force``.
+    name : str
+        The run's name (the start of the file names).
+    resumes : bool, optional
+        Whether the run goes on from a checkpoint (its files are then expected).
+
+    Returns
+    -------
+    VtkRequest or None
+    """
+    if args.vtk is None:
+        if args.vtk_every is not None:
+            ap.error("--vtk-every needs --vtk DIR")
+        return None
+    folder = os.path.abspath(args.vtk)
+    if os.path.exists(folder) and not os.path.isdir(folder):
+        ap.error(f"--vtk {folder} is a file, not a folder")
+    check_writable_folder(ap, folder, f"--vtk {folder}")
+    old = series_files(folder, name)
+    if old and not (args.force or resumes):
+        ap.error(f"--vtk {folder} holds the VTK files of a run {name} ({os.path.basename(old[0])}, ...): give "
+                 "--force to replace them, or another --vtk folder")
+    if importlib.util.find_spec("vtkmodules") is None:
+        ap.error("--vtk needs VTK's Python modules: install Debian's python3-vtk9")
+    return VtkRequest(folder, name, args.vtk_every)
+
+
+def vtk_line(output) -> str:
+    """The line a run prints about its VTK files.
+
+    Parameters
+    ----------
+    output : VtkOutput
+
+    Returns
+    -------
+    str
+        How many steps were written, the collections to open in ParaView, the write time.
+    """
+    steps, seconds = len(output.seconds), sum(output.seconds)
+    files = ", ".join(os.path.basename(p) for p in output.collection_files())
+    return (f"vtk: {steps} step{'s' if steps != 1 else ''} in {output.request.folder} (open {files}; "
+            f"{seconds / max(steps, 1):.2f} s per write)")
 
 
 def announce_checkpoints(out: str, own: str = None, key: dict = None) -> None:
