@@ -3,6 +3,7 @@ conservation, the breakage limit, cohesive bonds, mirror symmetry of the plates,
 through a plate, overlap ratios by hand, restart equivalence."""
 import math
 import os
+import re
 import signal
 import subprocess
 import time
@@ -10,6 +11,7 @@ import time
 import h5py
 import numpy as np
 import pytest
+from conftest import PREFIX
 from file_checks import assert_self_described
 
 from surfindent.io.tables import read_csv
@@ -183,7 +185,8 @@ def _script(out, ckpt):
 
 def test_a_killed_run_resumes_to_the_same_result(tmp_path):
     """Kill a run after its second checkpoint, start the same command again: the records
-    and the plates equal an uninterrupted run's, bit for bit (one thread)."""
+    and the plates equal an uninterrupted run's, bit for bit (one thread). Between the two,
+    scripts/bench_crushing.py measures from the cut run's checkpoint and leaves it as it was."""
     whole = str(tmp_path / "whole.h5")
     subprocess.run(_script(whole, str(tmp_path / "whole.ckpt")), check=True, capture_output=True)
     out, ckpt = str(tmp_path / "cut.h5"), str(tmp_path / "cut.ckpt")
@@ -198,6 +201,15 @@ def test_a_killed_run_resumes_to_the_same_result(tmp_path):
     assert proc.poll() is None, "the run ended before it could be killed"
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
+    before = {name: open(os.path.join(ckpt, name), "rb").read() for name in os.listdir(ckpt)}
+    bench_args = [*_script(out, ckpt)[4:8], "--checkpoint", ckpt, "--run-steps", "40000", "--seconds", "1"]
+    bench = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "scripts", "bench_crushing.py"), *bench_args],
+                           capture_output=True, text=True, env=dict(os.environ, YADE_PREFIX=PREFIX))
+    assert bench.returncode == 0, bench.stderr
+    assert "steps from step 20000 " in bench.stdout
+    assert re.fullmatch(r"steps_per_s=\S+ breakage_share=0\.\d+ projected_full_run_h=\d\S*",
+                        bench.stdout.strip().splitlines()[-1])
+    assert {name: open(os.path.join(ckpt, name), "rb").read() for name in os.listdir(ckpt)} == before
     done = subprocess.run(_script(out, ckpt), check=True, capture_output=True, text=True)
     assert "resuming from the checkpoint at step" in done.stdout
     assert_self_described(whole)

@@ -1,7 +1,8 @@
 """``scripts/bench_crushing.py``: the speed of a full crushing run and the share of the breakage check.
 
-Runs the full preset (GB, indentable plates H = 2.5 GPa, wet) for --seconds of wall time
-from the start, with YADE's engine timers on, and prints
+Runs a crushing (the options of ``scripts/crushing.py``; default its full preset: GB,
+indentable plates H = 2.5 GPa, wet) for --seconds of wall time from the start, with YADE's
+engine timers on, and prints
 
     steps_per_s=<steps per second> breakage_share=<time in the breakage check / all engines>
     projected_full_run_h=<projection>
@@ -10,12 +11,24 @@ The projection extrapolates the plate's travel: a run ends near the gap ``--fina
 (as a fraction of the grain diameter; default 0.09, where the full GB runs without mass
 scaling ended: 0.14 mm of 1.54 mm), so projected = elapsed x (1 - final gap) / (travel so far
 / d0), a lower bound when late steps cost more (more fragments, more contacts, a shorter
-time step) than the first ones: the unscaled GB runs took 3.3 h where 10 minutes of this
-benchmark projected 0.4 h. ``--density-scaling`` measures a mass-scaled run.
+time step) than the first ones: 10 minutes of this benchmark projected 0.4 h for a GB run.
+
+``--checkpoint DIR`` measures instead from a full run's checkpoint (copied first, so a run
+going on there is not disturbed; the options must be the run's): the speed late in a run,
+with many fragments and the short time step. The projection is then ``--run-steps`` (the
+step count of a finished run of the same sand) at that speed: an upper bound, as the early
+steps, with fewer fragments, cost less. Run it with ``--threads 1`` and ``--threads 2`` on
+the same checkpoint to measure what a second thread gives.
 """
+import json
+import os
+import shutil
+import tempfile
 import time
 
-from ..scenarios import crushing
+from ..dem.checkpoint import POINTER
+from ..scenarios.crushing import Crushing
+from . import crushing as crushing_options
 from . import options
 
 
@@ -34,14 +47,30 @@ def main(argv: list) -> int:
     ap = options.parser("The speed of a full crushing run and the share of the breakage check.")
     ap.add_argument("--seconds", type=float, default=600.0, help="wall time measured [s] (default 600)")
     ap.add_argument("--final-gap", type=float, default=0.09, help="gap at the end of a run per d0 (default 0.09)")
-    options.add_quantity(ap, "density-scaling", 1.0)
-    ap.add_argument("--preset", choices=("full", "small"), default="full", help="crushing preset (default full)")
+    crushing_options.add_inputs(ap)
+    ap.add_argument("--checkpoint", default=None, metavar="DIR",
+                    help="measure from this checkpoint folder of a full run with these options "
+                         "(default: from the start)")
+    ap.add_argument("--run-steps", type=options.positive_int, default=None,
+                    help="with --checkpoint: the steps of a whole run, for the projection (default: none)")
+    options.add_threads(ap)
     args = ap.parse_args(argv)
+    if args.checkpoint is not None and not os.path.isfile(os.path.join(args.checkpoint, POINTER)):
+        ap.error(f"--checkpoint {os.path.abspath(args.checkpoint)} holds no checkpoint ({POINTER})")
+    if args.run_steps is not None and args.checkpoint is None:
+        ap.error("--run-steps needs --checkpoint")
+    inputs = crushing_options.inputs_from(ap, args)
     options.start_yade(args)
     from yade import O
-    inputs = crushing.CrushingInputs(preset=args.preset, density_scaling=args.density_scaling)
-    c = crushing.Crushing(inputs)
-    c._start()
+    with tempfile.TemporaryDirectory(prefix="bench-crushing-") as copy:
+        saved = copy_checkpoint(args.checkpoint, copy) if args.checkpoint else None
+        c = Crushing(inputs, checkpoint_dir=saved)
+        try:
+            c._start()
+        except ValueError as e:   # a checkpoint of another run: named by the folder typed, not the copy
+            ap.error(str(e).replace(copy, os.path.abspath(args.checkpoint or "")))
+        c.checkpoint_dir = None
+    from_step = O.iter
     O.timingEnabled = True
     gap0, it0, t0 = c.gap(), O.iter, time.time()
     while time.time() - t0 < args.seconds and not c.state["done"]:
@@ -51,10 +80,41 @@ def main(argv: list) -> int:
     total = sum(times.values())
     share = times.get("crushing_breakage", 0.0) / total if total else float("nan")
     travel = (gap0 - c.gap()) / inputs.diameter
-    projected = elapsed * (1 - args.final_gap) / travel / 3600 if travel > 0 else float("nan")
+    speed = (O.iter - it0) / elapsed
+    if args.checkpoint is None:
+        projected = elapsed * (1 - args.final_gap) / travel / 3600 if travel > 0 else float("nan")
+    else:
+        projected = args.run_steps / speed / 3600 if args.run_steps else float("nan")
     print(", ".join(f"{k} {v / max(1, O.iter - it0) * 1e6:.0f} us/step" for k, v in times.items()))
-    print(f"{O.iter - it0} steps in {elapsed:.0f} s, travel {travel * 100:.1f} % of d0, "
-          f"{len(c.grain_ids())} fragments after {len(c.breakage.events)} breaks, dt {O.dt:.3g} s, "
-          f"{O.numThreads} thread(s)")
-    print(f"steps_per_s={(O.iter - it0) / elapsed:.4g} breakage_share={share:.4f} projected_full_run_h={projected:.3g}")
+    print(f"{O.iter - it0} steps from step {from_step} in {elapsed:.0f} s, travel {travel * 100:.1f} % of d0, "
+          f"{len(c.grain_ids())} fragments after {len(c.breakage.events)} breaks, {len(O.bodies)} bodies, "
+          f"{len(O.interactions)} contacts, dt {O.dt:.3g} s, {O.numThreads} thread(s)")
+    print(f"steps_per_s={speed:.4g} breakage_share={share:.4f} projected_full_run_h={projected:.3g}")
     return 0
+
+
+def copy_checkpoint(folder: str, into: str) -> str:
+    """Copy a checkpoint's pointer, scene and records (the newest only) into ``into``.
+
+    Parameters
+    ----------
+    folder : str
+        A checkpoint folder, possibly of a run going on (it replaces its files as it goes).
+    into : str
+        An empty folder.
+
+    Returns
+    -------
+    str
+        ``into``.
+    """
+    with open(os.path.join(folder, POINTER)) as f:
+        pointer = json.load(f)
+    try:
+        for name in (pointer["scene"], pointer["records"]):
+            shutil.copy2(os.path.join(folder, name), into)
+    except FileNotFoundError:
+        options.die(f"the checkpoint in {folder} was replaced while it was copied: run again")
+    with open(os.path.join(into, POINTER), "w") as f:
+        json.dump(pointer, f)
+    return into

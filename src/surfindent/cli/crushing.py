@@ -30,8 +30,37 @@ def parse(argv: list) -> tuple:
     -------
     tuple
     """
-    defaults = crushing.CrushingInputs
     ap = options.parser("One sand grain crushed between two steel plates up to 900 MPa (paper Sec. 5).")
+    add_inputs(ap)
+    outputs.add_output(ap, None, "HDF5 output", "out/crushing/<run>.h5")
+    ap.add_argument("--plot", default=None, help="PNG of Fig. 14 for this run (default: none)")
+    outputs.add_vtk(ap)
+    options.add_checkpoints(ap, 50000)
+    ap.add_argument("--keep-checkpoint", action="store_true", help="keep the checkpoint after a finished run")
+    options.add_quiet(ap)
+    options.add_threads(ap)
+    args = ap.parse_args(argv)
+    if args.checkpoint_every < 1:
+        ap.error("--checkpoint-every must be >= 1")
+    inputs = inputs_from(ap, args)
+    if args.out is None:
+        args.out = os.path.join(OUT, "crushing", run_name(inputs) + ".h5")
+    if args.checkpoint_dir is None:
+        args.checkpoint_dir = os.path.splitext(args.out)[0] + ".ckpt"
+    outputs.check_run_outputs(ap, args)
+    args.vtk_request = outputs.vtk_request(ap, args, os.path.splitext(os.path.basename(args.out))[0],
+                                           resumes=checkpoint.saved_step(args.checkpoint_dir) is not None)
+    return args, inputs
+
+
+def add_inputs(ap) -> None:
+    """The options that make a run's :class:`~surfindent.scenarios.crushing.CrushingInputs`.
+
+    Parameters
+    ----------
+    ap : argparse.ArgumentParser
+    """
+    defaults = crushing.CrushingInputs
     ap.add_argument("--sand", choices=sorted(GRAIN_DIAMETERS), default="GB",
                     help="GB (1.54 mm grain) or AT (1.25 mm) sand (default GB)")
     ap.add_argument("--plates", choices=PLATES, default="indentable", help="rigid or indentable (default) plates")
@@ -49,16 +78,20 @@ def parse(argv: list) -> tuple:
     ap.add_argument("--seed", type=int, default=defaults.seed, help=f"of the strengths (default {defaults.seed})")
     options.add_grid(ap, rs=quantity("rs").from_si(defaults.rs), ov=defaults.ov)
     options.add_rule(ap)
-    outputs.add_output(ap, None, "HDF5 output", "out/crushing/<run>.h5")
-    ap.add_argument("--plot", default=None, help="PNG of Fig. 14 for this run (default: none)")
-    outputs.add_vtk(ap)
-    options.add_checkpoints(ap, 50000)
-    ap.add_argument("--keep-checkpoint", action="store_true", help="keep the checkpoint after a finished run")
-    options.add_quiet(ap)
-    options.add_threads(ap)
-    args = ap.parse_args(argv)
-    if args.checkpoint_every < 1:
-        ap.error("--checkpoint-every must be >= 1")
+
+
+def inputs_from(ap, args) -> crushing.CrushingInputs:
+    """The run's inputs from the options of :func:`add_inputs`; a one-line error on bad ones.
+
+    Parameters
+    ----------
+    ap : argparse.ArgumentParser
+    args : argparse.Namespace
+
+    Returns
+    -------
+    CrushingInputs
+    """
     if args.hold_steps < 1:
         ap.error("--hold-steps must be >= 1")
     try:
@@ -70,14 +103,7 @@ def parse(argv: list) -> tuple:
                                          motion=args.motion, density_scaling=args.density_scaling)
     except ValueError as e:
         ap.error(str(e))
-    if args.out is None:
-        args.out = os.path.join(OUT, "crushing", run_name(inputs) + ".h5")
-    if args.checkpoint_dir is None:
-        args.checkpoint_dir = os.path.splitext(args.out)[0] + ".ckpt"
-    outputs.check_run_outputs(ap, args)
-    args.vtk_request = outputs.vtk_request(ap, args, os.path.splitext(os.path.basename(args.out))[0],
-                                           resumes=checkpoint.saved_step(args.checkpoint_dir) is not None)
-    return args, inputs
+    return inputs
 
 
 def run_name(inputs: crushing.CrushingInputs) -> str:
