@@ -16,9 +16,10 @@ time step) than the first ones: 10 minutes of this benchmark projected 0.4 h for
 ``--checkpoint DIR`` measures instead from a full run's checkpoint (copied first, so a run
 going on there is not disturbed; the options must be the run's): the speed late in a run,
 with many fragments and the short time step. The projection is then ``--run-steps`` (the
-step count of a finished run of the same sand) at that speed: an upper bound, as the early
-steps, with fewer fragments, cost less. Run it with ``--threads 1`` and ``--threads 2`` on
-the same checkpoint to measure what a second thread gives.
+step count of a finished run of the same sand) at that speed: an upper bound when the
+checkpoint is near the run's end, as a step costs more the more fragments there are. Run it
+with ``--threads 1`` and ``--threads 2`` on the same checkpoint to measure what a second
+thread gives.
 """
 import json
 import os
