@@ -160,12 +160,15 @@ def test_ctrl_c_says_where_and_the_same_command_resumes_and_others_mention_the_c
     env = dict(os.environ, YADE_PREFIX=PREFIX)
     proc = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     pointer = tmp_path / "run.ckpt" / "latest.json"
-    deadline = time.time() + 300
-    while not pointer.exists() and time.time() < deadline and proc.poll() is None:
+    started = time.time()
+    while not pointer.exists() and time.time() < started + 300 and proc.poll() is None:
         time.sleep(0.5)
+    when = f"sent {time.time() - started:.0f} s after the start, checkpoint {'' if pointer.exists() else 'not '}written"
     proc.send_signal(signal.SIGINT)
     try:
         _, err = proc.communicate(timeout=120)
+    except subprocess.TimeoutExpired as e:   # seen once on Debian 13 in a loaded suite: say when it was sent
+        raise AssertionError(f"Ctrl-C ({when}) did not stop the run within 120 s; its output: {e.stdout}")
     finally:
         proc.kill()                          # a run that ignored Ctrl-C must not outlive the test
     assert proc.returncode == 130, err
