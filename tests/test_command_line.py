@@ -35,6 +35,21 @@ def script(name, *args, timeout=600, env=None, python=None):
                           stdin=subprocess.DEVNULL)
 
 
+def interruptible(cmd, **kw):
+    """``subprocess.Popen(cmd, **kw)`` with SIGINT at its default in the child.
+
+    A suite started in the background by a shell without job control (``nohup ... &``)
+    ignores SIGINT, and a child inherits that: Ctrl-C is then rightly not for it. A
+    signal with a Python handler is reset to the default when the child starts, so the
+    handler is set here for the moment of the start.
+    """
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        return subprocess.Popen(cmd, **kw)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def assert_one_line_error(p, *words):
     """Exit status 2, one line on stderr naming the words, no traceback."""
     assert p.returncode == 2, p.stdout + p.stderr
@@ -158,7 +173,7 @@ def test_ctrl_c_says_where_and_the_same_command_resumes_and_others_mention_the_c
     cmd = [os.path.join(SCRIPTS, "compression.py"), "--preset", "small", "--mode", "plastic",
            "--checkpoint-every", "300", "--out", str(out)]
     env = dict(os.environ, YADE_PREFIX=PREFIX)
-    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = interruptible(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     pointer = tmp_path / "run.ckpt" / "latest.json"
     started = time.time()
     while not pointer.exists() and time.time() < started + 300 and proc.poll() is None:
@@ -167,7 +182,7 @@ def test_ctrl_c_says_where_and_the_same_command_resumes_and_others_mention_the_c
     proc.send_signal(signal.SIGINT)
     try:
         _, err = proc.communicate(timeout=120)
-    except subprocess.TimeoutExpired as e:   # seen once on Debian 13 in a loaded suite: say when it was sent
+    except subprocess.TimeoutExpired as e:
         raise AssertionError(f"Ctrl-C ({when}) did not stop the run within 120 s; its output: {e.stdout}")
     finally:
         proc.kill()                          # a run that ignored Ctrl-C must not outlive the test
@@ -180,11 +195,36 @@ def test_ctrl_c_says_where_and_the_same_command_resumes_and_others_mention_the_c
     assert other.returncode == 0, other.stderr
     assert f"{tmp_path / 'run.ckpt'} holds a run stopped at step" in other.stderr
 
-    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = interruptible(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     first = proc.stdout.readline()
     proc.send_signal(signal.SIGINT)
     proc.communicate(timeout=120)
     assert re.match(r"resuming from the checkpoint at step \d+ in ", first), first
+
+
+@pytest.mark.parametrize("ignored", [False, True])
+def test_ctrl_c_inside_a_checkpoint_write_waits_for_its_end_unless_the_process_ignores_it(ignored):
+    """A SIGINT inside checkpoint.ctrl_c_deferred is raised as KeyboardInterrupt when the
+    block ends; a process that ignores SIGINT (started by nohup or with '&' from a script)
+    keeps ignoring it there (the block used to take it, so such a run could be stopped by
+    a Ctrl-C meant for the terminal's foreground job, if it came during a checkpoint)."""
+    from surfindent.dem.checkpoint import ctrl_c_deferred
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN if ignored else signal.default_int_handler)
+    try:
+        finished = []
+        raised = False
+        try:
+            with ctrl_c_deferred():
+                os.kill(os.getpid(), signal.SIGINT)
+                time.sleep(0.05)              # the handler runs here, inside the block
+                finished.append(True)
+        except KeyboardInterrupt:
+            raised = True
+        assert finished == [True]
+        assert raised is not ignored
+        assert signal.getsignal(signal.SIGINT) is (signal.SIG_IGN if ignored else signal.default_int_handler)
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def test_help_shows_every_default():

@@ -130,14 +130,17 @@ def ctrl_c_deferred() -> Iterator[None]:
     ``O.save`` and ``O.load`` run Python code from YADE's C++ (the labelled engines): a
     KeyboardInterrupt raised there is printed by YADE as a traceback and comes back as a
     RuntimeError. Deferred, it is raised as a plain KeyboardInterrupt right after the block,
-    with the scene whole. Outside the main thread (where signals cannot be handled) the
-    block runs as it is.
+    with the scene whole. Outside the main thread (where signals cannot be handled), and in
+    a process that ignores SIGINT (started in the background by a shell without job
+    control, or by ``nohup``: Ctrl-C at the terminal is not meant for it), the block runs
+    as it is.
 
     Yields
     ------
     None
     """
-    if threading.current_thread() is not threading.main_thread():
+    if threading.current_thread() is not threading.main_thread() or \
+            signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
         yield
         return
     caught = []
