@@ -21,13 +21,11 @@ checkpoint is near the run's end, as a step costs more the more fragments there 
 with ``--threads 1`` and ``--threads 2`` on the same checkpoint to measure what a second
 thread gives.
 """
-import json
 import os
-import shutil
 import tempfile
 import time
 
-from ..dem.checkpoint import POINTER
+from ..dem import checkpoint
 from ..scenarios.crushing import Crushing
 from . import crushing as crushing_options
 from . import options
@@ -56,15 +54,19 @@ def main(argv: list) -> int:
                     help="with --checkpoint: the steps of a whole run, for the projection (default: none)")
     options.add_threads(ap)
     args = ap.parse_args(argv)
-    if args.checkpoint is not None and not os.path.isfile(os.path.join(args.checkpoint, POINTER)):
-        ap.error(f"--checkpoint {os.path.abspath(args.checkpoint)} holds no checkpoint ({POINTER})")
+    if args.checkpoint is not None and checkpoint.saved_step(args.checkpoint) is None:
+        ap.error(f"--checkpoint {os.path.abspath(args.checkpoint)} holds no checkpoint")
     if args.run_steps is not None and args.checkpoint is None:
         ap.error("--run-steps needs --checkpoint")
     inputs = crushing_options.inputs_from(ap, args)
     options.start_yade(args)
     from yade import O
     with tempfile.TemporaryDirectory(prefix="bench-crushing-") as copy:
-        saved = copy_checkpoint(args.checkpoint, copy) if args.checkpoint else None
+        try:
+            saved = checkpoint.copy_latest(args.checkpoint, copy) if args.checkpoint else None
+        except FileNotFoundError:
+            ap.error(f"the checkpoint in {os.path.abspath(args.checkpoint)} was replaced while it was copied: "
+                     "run again")
         c = Crushing(inputs, checkpoint_dir=saved)
         try:
             c._start()
@@ -92,30 +94,3 @@ def main(argv: list) -> int:
           f"{len(O.interactions)} contacts, dt {O.dt:.3g} s, {O.numThreads} thread(s)")
     print(f"steps_per_s={speed:.4g} breakage_share={share:.4f} projected_full_run_h={projected:.3g}")
     return 0
-
-
-def copy_checkpoint(folder: str, into: str) -> str:
-    """Copy a checkpoint's pointer, scene and records (the newest only) into ``into``.
-
-    Parameters
-    ----------
-    folder : str
-        A checkpoint folder, possibly of a run going on (it replaces its files as it goes).
-    into : str
-        An empty folder.
-
-    Returns
-    -------
-    str
-        ``into``.
-    """
-    with open(os.path.join(folder, POINTER)) as f:
-        pointer = json.load(f)
-    try:
-        for name in (pointer["scene"], pointer["records"]):
-            shutil.copy2(os.path.join(folder, name), into)
-    except FileNotFoundError:
-        options.die(f"the checkpoint in {folder} was replaced while it was copied: run again")
-    with open(os.path.join(into, POINTER), "w") as f:
-        json.dump(pointer, f)
-    return into

@@ -23,6 +23,7 @@ import glob
 import hashlib
 import json
 import os
+import shutil
 import signal
 import threading
 from dataclasses import dataclass
@@ -254,6 +255,34 @@ def saved_step(folder: str) -> int:
             return int(json.load(f)["iteration"])
     except (OSError, ValueError, KeyError, TypeError):
         return None
+
+
+def copy_latest(folder: str, into: str) -> str:
+    """Copy a folder's checkpoint (its pointer, scene and records; not older ones) into ``into``.
+
+    Parameters
+    ----------
+    folder : str
+        A checkpoint folder, possibly of a run going on (it replaces its files as it goes).
+    into : str
+        An existing folder, empty.
+
+    Returns
+    -------
+    str
+        ``into``, now a checkpoint folder of its own.
+
+    Raises
+    ------
+    FileNotFoundError
+        When the checkpoint was replaced while it was copied (copy again).
+    """
+    with open(os.path.join(folder, POINTER)) as f:
+        pointer = json.load(f)
+    for name in (pointer["scene"], pointer["records"]):
+        shutil.copy2(os.path.join(folder, name), into)
+    _replace_json(os.path.join(into, POINTER), pointer)
+    return into
 
 
 def unfinished(folder: str) -> list:
