@@ -101,7 +101,9 @@ def test_a_grid_of_millions_of_spheres_is_refused_with_its_count_and_memory_befo
 def test_no_percentage_of_zero_is_printed_when_nothing_yields(tmp_path):
     p = script("impact", "--hardness", "100", "--velocity", "0.5", "--quiet", "--out", tmp_path / "x.h5")
     assert p.returncode == 0, p.stderr
-    assert "-100" not in p.stdout and "no grid sphere yielded" in p.stdout
+    # the bug was "I_V = 0 mm³, eq. 10: ... (-100.0 %)"; a bare "-100" is also in the path
+    # of pytest's 100th temporary folder (pytest-100), where this test once failed
+    assert not re.search(r"-100(\.0*)? ?%", p.stdout) and "no grid sphere yielded" in p.stdout, p.stdout
 
 
 # 2. one-line errors ----------------------------------------------------------------------
