@@ -120,6 +120,16 @@ def test_missing_corrupt_or_foreign_sample_is_a_one_line_error(tmp_path):
     assert not out.exists()
 
 
+@pytest.mark.parametrize("name, bad, minimum", [
+    ("crushing", "0", 1), ("compression", "-5", 1), ("make_sample", "-1", 0), ("crushing", "1e4", 1)])
+def test_a_bad_checkpoint_interval_is_a_one_line_error_before_any_work(tmp_path, name, bad, minimum):
+    out = tmp_path / "out.h5"
+    p = script(name, "--checkpoint-every", bad, "--out", out)
+    assert_one_line_error(p, "--checkpoint-every", bad)
+    assert "not an integer" in p.stderr if "e" in bad else f">= {minimum}" in p.stderr
+    assert not out.exists() and not (tmp_path / "out.ckpt").exists()
+
+
 def test_bad_measurement_files_are_one_line_errors(tmp_path):
     cases = {"missing.csv": None, "empty.csv": "", "columns.csv": "load_N,depth_mm\n100,0.1\n",
              "binary.csv": np.random.default_rng(2).bytes(300)}

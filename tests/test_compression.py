@@ -17,6 +17,7 @@ import pytest
 from file_checks import assert_self_described
 
 from surfindent import samples as sample
+from surfindent.io.hdf5 import decode_attr
 from surfindent.models import granular
 from surfindent.scenarios import compression
 
@@ -178,6 +179,11 @@ def test_killed_run_resumes_to_the_same_curves(tmp_path, whole_run_file):
     assert_self_described(whole)
     with h5py.File(whole, "r") as a, h5py.File(out, "r") as b:
         assert b.attrs["resumed_from_iteration"] >= 2000
+        # the steps at which the scene was read back (they are part of what made the result: see
+        # surfindent.dem.checkpoint): the same in both, every 1000 steps, the one resumed from among them
+        reloads = [np.asarray(decode_attr(f.attrs["checkpoint_reload_steps"])).tolist() for f in (a, b)]
+        assert reloads[0] == reloads[1] and b.attrs["resumed_from_iteration"] in reloads[1]
+        assert len(reloads[0]) >= 4 and set(np.diff(reloads[0])) == {1000}
         for name in ("path", "force", "indentation_volume", "yield_area", "iteration"):
             np.testing.assert_array_equal(a[name][()], b[name][()], err_msg=name)
         np.testing.assert_array_equal(a["snapshots/contacts_hist"][()], b["snapshots/contacts_hist"][()])

@@ -14,6 +14,7 @@ import pytest
 from conftest import PREFIX
 from file_checks import assert_self_described
 
+from surfindent.io.hdf5 import decode_attr
 from surfindent.io.tables import read_csv
 from surfindent.models import breakage
 from surfindent.scenarios import crushing
@@ -214,6 +215,8 @@ def test_a_killed_run_resumes_to_the_same_result(tmp_path):
     assert "resuming from the checkpoint at step" in done.stdout
     assert_self_described(whole)
     with h5py.File(whole, "r") as a, h5py.File(out, "r") as b:
+        reloads = [np.asarray(decode_attr(f.attrs["checkpoint_reload_steps"])).tolist() for f in (a, b)]
+        assert reloads[0] == reloads[1] and 20000 in reloads[1] and set(np.diff(reloads[0])) == {10000}
         for name in ("gap", "load_top", "iv_bottom", "n_fragments", "iteration"):
             np.testing.assert_array_equal(a[name][()], b[name][()], err_msg=name)
         np.testing.assert_array_equal(a["bottom/depth"][()], b["bottom/depth"][()])

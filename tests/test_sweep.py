@@ -100,9 +100,10 @@ def test_a_complete_file_with_the_same_arguments_is_done_with_others_a_conflict(
     (tmp_path / "a.h5").write_bytes(b"truncated")
     assert dask_runner.resume_state(run) == "todo"
     monkeypatch.setattr(sys, "argv", ["impact.py", "--rs", "0.25", "--velocity", "2e+01", "--quiet",
-                                      "--threads", "2", "--out", run.path, "--force"])
+                                      "--threads", "2", "--checkpoint-every", "500", "--keep-checkpoint",
+                                      "--out", run.path, "--force"])
     write_results(run.path, {"x": [1.0]}, inputs={})
-    assert dask_runner.resume_state(run) == "done"            # same values; --quiet, --threads, --out ignored
+    assert dask_runner.resume_state(run) == "done"     # same values; --quiet, --threads, checkpoints, --out ignored
     other = dask_runner.SweepRun("a", "impact.py", ["--rs", "0.15", "--velocity", "20"], run.path)
     state = dask_runner.resume_state(other)
     assert state.startswith("conflict") and "--rs 0.25 in the file, 0.15 in the table" in state

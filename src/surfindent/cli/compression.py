@@ -51,13 +51,10 @@ def parse(argv: list) -> tuple:
     ap.add_argument("--plot", default=None, help="PNG figure of the run (default: none)")
     outputs.add_vtk(ap)
     options.add_checkpoints(ap, 20000)
-    ap.add_argument("--keep-checkpoint", action="store_true", help="keep the checkpoint after a finished run")
     options.add_quiet(ap)
     options.add_threads(ap)
     args = ap.parse_args(argv)
     path = args.sample or default_path(args.preset, args.sand, args.seed)
-    if args.checkpoint_every < 1:
-        ap.error("--checkpoint-every must be >= 1")
     if args.sample and not os.path.exists(args.sample):
         ap.error(f"--sample {args.sample} does not exist (make_sample.py makes samples)")
     try:

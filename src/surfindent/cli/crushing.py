@@ -36,12 +36,9 @@ def parse(argv: list) -> tuple:
     ap.add_argument("--plot", default=None, help="PNG of Fig. 14 for this run (default: none)")
     outputs.add_vtk(ap)
     options.add_checkpoints(ap, 50000)
-    ap.add_argument("--keep-checkpoint", action="store_true", help="keep the checkpoint after a finished run")
     options.add_quiet(ap)
     options.add_threads(ap)
     args = ap.parse_args(argv)
-    if args.checkpoint_every < 1:
-        ap.error("--checkpoint-every must be >= 1")
     inputs = inputs_from(ap, args)
     if args.out is None:
         args.out = os.path.join(OUT, "crushing", run_name(inputs) + ".h5")

@@ -39,14 +39,10 @@ def main(argv: list) -> int:
     ap.add_argument("--tile", type=int, default=0,
                     help="instead of preparing: N x N copies of the small sample, N >= 2 (box N times wider; "
                          "default 0: prepare)")
-    ap.add_argument("--checkpoint-every", type=int, default=20000,
-                    help="steps between checkpoints in <out without .h5>.ckpt/ (0: none); a run started again "
-                         "with the same options resumes from the last one (default 20000)")
+    options.add_checkpoints(ap, 20000, minimum=0, scenario=False)
     options.add_quiet(ap)
     options.add_threads(ap)
     args = ap.parse_args(argv)
-    if args.checkpoint_every < 0:
-        ap.error("--checkpoint-every must be >= 0")
     if args.tile:
         if args.tile < 2:
             ap.error("--tile needs N >= 2")

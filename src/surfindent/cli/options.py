@@ -11,6 +11,7 @@ every option. Abbreviated option names are not accepted (``--hard 2`` is an erro
 import argparse
 import os
 import sys
+from typing import Callable
 
 from ..dem.reference_rule import DEFAULT_LATERAL_COEFFICIENT, DEFAULT_MOTION, DEFAULT_RULE, MOTIONS, RULES
 from ..dem.surface import IMPLEMENTATIONS
@@ -135,8 +136,9 @@ def add_quiet(ap) -> None:
     ap.add_argument("--quiet", action="store_true", help="no progress lines")
 
 
-def add_checkpoints(ap, every: int, what: str = "<out without .h5>.ckpt") -> None:
-    """``--checkpoint-dir`` and ``--checkpoint-every``.
+def add_checkpoints(ap, every: int, what: str = "<out without .h5>.ckpt", minimum: int = 1,
+                    scenario: bool = True) -> None:
+    """``--checkpoint-every`` (integer >= ``minimum``); for a scenario ``--checkpoint-dir``, ``--keep-checkpoint``.
 
     Parameters
     ----------
@@ -145,31 +147,47 @@ def add_checkpoints(ap, every: int, what: str = "<out without .h5>.ckpt") -> Non
         Default steps between checkpoints.
     what : str, optional
         The default folder, for the help text.
+    minimum : int, optional
+        Smallest value accepted; 0 means the command can run without checkpoints.
+    scenario : bool, optional
+        Also ``--checkpoint-dir`` and ``--keep-checkpoint`` (a scenario removes its checkpoint after a finished
+        run unless kept; the sample preparation's folder is fixed by its output).
     """
-    ap.add_argument("--checkpoint-dir", default=None, help=f"checkpoint folder (default {what})")
-    ap.add_argument("--checkpoint-every", type=int, default=every,
-                    help=f"steps between checkpoints; a run started again with the same options resumes from "
-                         f"the last one (default {every})")
+    if scenario:
+        ap.add_argument("--checkpoint-dir", default=None, help=f"checkpoint folder (default {what})")
+        ap.add_argument("--keep-checkpoint", action="store_true", help="keep the checkpoint after a finished run")
+    none = "; 0: none" if minimum == 0 else ""
+    ap.add_argument("--checkpoint-every", type=int_at_least(minimum), default=every,
+                    help=f"steps between checkpoints in {what}{none}; a run started again with the same options "
+                         f"resumes from the last one (default {every})")
 
 
-def positive_int(text: str) -> int:
-    """argparse type: an integer >= 1.
+def int_at_least(minimum: int) -> Callable[[str], int]:
+    """argparse type: an integer >= ``minimum``, else argparse's one-line error.
 
     Parameters
     ----------
-    text : str
+    minimum : int
 
     Returns
     -------
-    int
+    callable
+        ``text -> int``, raising ``argparse.ArgumentTypeError``.
     """
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"{text} must be >= 1")
-    return value
+    def parse(text):
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+        if value < minimum:
+            raise argparse.ArgumentTypeError(f"{text} must be >= {minimum}")
+        return value
+    parse.__name__ = f"integer >= {minimum}"
+    return parse
+
+
+positive_int = int_at_least(1)
+"""argparse type: an integer >= 1."""
 
 
 def add_threads(ap) -> None:
@@ -180,7 +198,7 @@ def add_threads(ap) -> None:
     ap : argparse.ArgumentParser
     """
     ap.add_argument("--threads", type=positive_int, default=None,
-                    help="YADE's threads; results differ with the count in the last digits (summation order) "
+                    help="YADE's threads; results differ with the count (summation order: 0.02-0.2 %% in force, I_V) "
                          "(default $OMP_NUM_THREADS, else 1; under 'yade -jN' the launcher's N)")
 
 

@@ -17,6 +17,13 @@ saved (the collider starts afresh and may order the interactions differently, so
 are summed in another order: differences of 1e-7 appear within 50 steps). The runner
 therefore reads every checkpoint back right after writing it, so an uninterrupted run and
 a resumed one go through the same states and give the same curves bit for bit.
+
+The steps at which a run was read back are thus part of what made its result: the
+granular dynamics amplify the reordering, so the same run checkpointed every 700 instead
+of every 1,000 steps ends 0.4 % apart in I_V and 0.03 % in force (small plastic
+compression, 5,020 steps; two threads instead of one: 0.02 % and 0.16 %). ``write_and_reload``
+appends each of them to ``state["reload_steps"]``, which the scenarios store in their
+output (``checkpoint_reload_steps``).
 """
 import contextlib
 import glob
@@ -112,14 +119,16 @@ def write_and_reload(folder: str, key: dict, records: dict, snapshots: dict, sta
     """:func:`write`, then read the scene straight back with ``O.load``.
 
     The run then goes on from exactly what a resumed run would read (see the module's
-    note). Python objects that referred to the old scene's engines or bodies must be
-    fetched again.
+    note); the step is appended to ``state["reload_steps"]``. Python objects that referred
+    to the old scene's engines or bodies must be fetched again.
 
     Parameters
     ----------
     folder, key, records, snapshots, state
         As :func:`write`.
     """
+    from yade import O
+    state.setdefault("reload_steps", []).append(O.iter)
     with ctrl_c_deferred():
         load(write(folder, key, records, snapshots, state))
 

@@ -320,6 +320,7 @@ class Compression:
                        sample_preset=self.smp.preset, sample_seed=self.smp.seed,
                        sample_file=os.path.basename(self.smp.path),
                        resumed_from_iteration=-1 if self.resumed_from is None else self.resumed_from,
+                       checkpoint_reload_steps=self.state.get("reload_steps", []),
                        wall_time_s=self.state["wall_s"])
         stats = {k: np.array(v) for k, v in self.snaps["stats"].items()}
         return datasets, {"grid": grid, "snapshots": snaps, "path_stats": stats}, scalars

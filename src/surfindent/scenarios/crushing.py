@@ -303,7 +303,8 @@ class Crushing:
         scalars = dict(self.measures(), steps=O.iter, simulated_time=O.time, wall_time_s=self.state["wall_s"],
                        area_per_sphere=self.sc.area_per_sphere, n_bottom=len(self.sc.bottom_ids),
                        n_top=len(self.sc.top_ids),
-                       resumed_from_iteration=-1 if self.resumed_from is None else self.resumed_from)
+                       resumed_from_iteration=-1 if self.resumed_from is None else self.resumed_from,
+                       checkpoint_reload_steps=self.state.get("reload_steps", []))
         return datasets, groups, scalars
 
 

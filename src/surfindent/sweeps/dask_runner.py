@@ -5,8 +5,9 @@ Each run is its own YADE process, ``<Debian's python3> scripts/<scenario>.py <ar
 the ``yade`` launcher, so the run opens no port). dask places the runs on its workers; this
 module adds what dask does not give:
 
-- **resume**: a run whose file is complete and was made with the same arguments is skipped
-  (:func:`resume_state`); one made with other arguments is a conflict the caller decides on;
+- **resume**: a run whose file is complete and was made with the same arguments (those in
+  :data:`IGNORED` aside: they do not change a result) is skipped (:func:`resume_state`); one
+  made with other arguments is a conflict the caller decides on;
 - **atomic results**: the scenarios write their HDF5 file under a temporary name and rename
   it when complete, so a killed run leaves no file that looks finished;
 - **locks**: a run being computed is marked by ``<name>.lock`` (host and process id), so two
@@ -34,7 +35,10 @@ from typing import Iterator
 
 from ..io.hdf5 import command_line, is_complete
 
-IGNORED = {"--out": 1, "--force": 0, "--threads": 1, "--quiet": 0}   # do not change what a run computes
+# do not change what a run computes, beyond the round-off that the thread count and the checkpoint steps bring
+# in and the granular dynamics amplify (0.02-0.4 % in force and I_V: surfindent.dem.checkpoint)
+IGNORED = {"--out": 1, "--force": 0, "--threads": 1, "--quiet": 0,
+           "--checkpoint-every": 1, "--checkpoint-dir": 1, "--keep-checkpoint": 0}
 LOG_TAIL = 3                                                          # lines of a failed run's log shown
 
 
@@ -88,7 +92,7 @@ def option_map(args) -> dict:
     Returns
     -------
     dict
-        ``--out``, ``--force``, ``--threads`` and ``--quiet`` are left out.
+        ``--out``, ``--force``, ``--threads``, ``--quiet`` and the checkpoint options are left out.
     """
     out, key = {"": ()}, ""
     for a in args:
