@@ -120,12 +120,16 @@ def test_missing_corrupt_or_foreign_sample_is_a_one_line_error(tmp_path):
     assert not out.exists()
 
 
-@pytest.mark.parametrize("name, bad, minimum", [
-    ("crushing", "0", 1), ("compression", "-5", 1), ("make_sample", "-1", 0), ("crushing", "1e4", 1)])
-def test_a_bad_checkpoint_interval_is_a_one_line_error_before_any_work(tmp_path, name, bad, minimum):
+@pytest.mark.parametrize("name, option, bad, minimum", [
+    ("crushing", "--checkpoint-every", "0", 1), ("compression", "--checkpoint-every", "-5", 1),
+    ("make_sample", "--checkpoint-every", "-1", 0), ("crushing", "--checkpoint-every", "1e4", 1),
+    ("crushing", "--hold-steps", "0", 1), ("bench_crushing", "--hold-steps", "-2", 1),
+    ("sweep", "--jobs", "0", 1), ("bench_sweep", "--workers", "1", 2)])
+def test_a_bad_count_is_a_one_line_error_before_any_work(tmp_path, name, option, bad, minimum):
     out = tmp_path / "out.h5"
-    p = script(name, "--checkpoint-every", bad, "--out", out)
-    assert_one_line_error(p, "--checkpoint-every", bad)
+    p = script(name, option, bad, *(["t.csv", "--scenario", "impact"] if name == "sweep" else []),
+               *(["--out", out] if name not in ("bench_sweep", "bench_crushing") else []))
+    assert_one_line_error(p, option, bad)
     assert "not an integer" in p.stderr if "e" in bad else f">= {minimum}" in p.stderr
     assert not out.exists() and not (tmp_path / "out.ckpt").exists()
 

@@ -62,10 +62,9 @@ def main(argv: list) -> int:
         Exit status.
     """
     ap = options.parser("Eight short impact runs swept with one and with N dask workers: speed-up, overhead.")
-    ap.add_argument("--workers", type=int, default=2, help="workers of the second sweep (default 2)")
+    ap.add_argument("--workers", type=options.int_at_least(2), default=2,
+                    help="workers of the second sweep (default 2)")
     args = ap.parse_args(argv)
-    if args.workers < 2:
-        ap.error("--workers must be >= 2")
     with tempfile.TemporaryDirectory(prefix="bench_sweep-") as tmp:
         print(f"{len(VELOCITIES)} runs, 1 worker:", flush=True)
         t1, runs1 = sweep_once(os.path.join(tmp, "one"), 1)

@@ -70,7 +70,7 @@ def add_inputs(ap) -> None:
     options.add_quantity(ap, "approach-speed", defaults.approach_speed)
     options.add_quantity(ap, "cohesion", defaults.cohesion / 1e6)
     options.add_quantity(ap, "density-scaling", defaults.density_scaling)
-    ap.add_argument("--hold-steps", type=int, default=defaults.hold_steps,
+    ap.add_argument("--hold-steps", type=options.positive_int, default=defaults.hold_steps,
                     help=f"steps held at the target load (default {defaults.hold_steps})")
     ap.add_argument("--seed", type=int, default=defaults.seed, help=f"of the strengths (default {defaults.seed})")
     options.add_grid(ap, rs=quantity("rs").from_si(defaults.rs), ov=defaults.ov)
@@ -89,8 +89,6 @@ def inputs_from(ap, args) -> crushing.CrushingInputs:
     -------
     CrushingInputs
     """
-    if args.hold_steps < 1:
-        ap.error("--hold-steps must be >= 1")
     try:
         inputs = crushing.CrushingInputs(sand=args.sand, plates=args.plates, hardness=args.hardness, wet=not args.dry,
                                          preset=args.preset, pressure=args.pressure, load_factor=args.load_factor,

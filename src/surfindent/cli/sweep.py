@@ -72,7 +72,7 @@ def main(argv: list) -> int:
     ap.add_argument("--scenario", required=True, choices=tuple(SCENARIOS), help="the scenario of every row (required)")
     ap.add_argument("--out", required=True, help="folder of the run files <name>.h5 and their logs (required)")
     where = ap.add_mutually_exclusive_group()
-    where.add_argument("--jobs", type=int, default=None,
+    where.add_argument("--jobs", type=options.positive_int, default=None,
                        help="runs at a time on this machine (a local dask cluster; default: the cores, "
                             f"{os.cpu_count() or 1})")
     where.add_argument("--scheduler", default=None,
@@ -85,8 +85,6 @@ def main(argv: list) -> int:
                     help="redo runs whose complete file was made with other arguments (default: refuse)")
     ap.add_argument("--dry-run", action="store_true", help="check the table and list the runs to do; run nothing")
     args = ap.parse_args(argv)
-    if args.jobs is not None and args.jobs < 1:
-        ap.error("--jobs must be >= 1")
     if args.scheduler is not None and "://" not in args.scheduler:
         ap.error(f"--scheduler {args.scheduler!r} is not an address: give tcp://HOST:PORT (or tls://HOST:PORT)")
     missing = dask_runner.missing_tls_settings(args.scheduler or "")
