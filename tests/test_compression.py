@@ -19,7 +19,7 @@ from file_checks import assert_self_described
 from surfindent import samples as sample
 from surfindent.io.hdf5 import decode_attr
 from surfindent.models import granular
-from surfindent.scenarios import compression
+from surfindent.scenarios import compression, crushing
 
 pytestmark = pytest.mark.yade
 
@@ -139,6 +139,18 @@ def test_histogram_totals_equal_the_number_of_contacts(plastic_run):
     # the last snapshot is the end state: against an independent count over all interactions
     assert checks["counted"] == (checks["direct_contacts"], checks["direct_contacts"])
     assert snaps["n_contacts"][-1] == checks["direct_contacts"]
+
+
+@pytest.mark.parametrize("every", [0, -1000, 2.5])
+def test_a_checkpoint_interval_that_cannot_advance_the_run_is_refused_at_once(every):
+    """The run advances in chunks of at most checkpoint_every steps, and O.run(0) has no end: 0 ran the
+    whole run in one go, without progress lines, checkpoints or the step limit."""
+    inputs = compression.CompressionInputs(sample=SAMPLE, mode="plastic", hardness=HARDNESS, loading_path=PATH,
+                                           inertial=INERTIAL, **GRID)
+    with pytest.raises(ValueError, match="checkpoint_every"):
+        compression.Compression(inputs, checkpoint_every=every)
+    with pytest.raises(ValueError, match="checkpoint_every"):
+        crushing.Crushing(crushing.CrushingInputs(preset="small"), checkpoint_every=every)
 
 
 def _script(out, ckpt, extra=()):

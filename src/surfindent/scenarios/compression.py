@@ -61,7 +61,7 @@ class Compression:
     checkpoint_dir : str, optional
         Folder of the run's checkpoint (None: no checkpoints).
     checkpoint_every : int, optional
-        [steps].
+        [steps], >= 1; the run also advances in chunks of at most this many steps.
     progress : callable, optional
         Called with a dict (iteration, path [m], fraction, force [N],
         indentation_volume [m³], steps_per_s, eta_s, elapsed_s) every
@@ -76,6 +76,12 @@ class Compression:
         and at the end; the plate is ``grid``, the grains the sample's. Not part of the
         checkpoint key: a run resumes with or without it.
 
+    Raises
+    ------
+    ValueError
+        If ``checkpoint_every`` is not a whole number >= 1 (0 would run to the end without progress,
+        checkpoints or step limit).
+
     Attributes
     ----------
     sc : Scene
@@ -88,6 +94,10 @@ class Compression:
 
     def __init__(self, inputs: CompressionInputs, checkpoint_dir: str = None, checkpoint_every: int = 20_000,
                  progress=None, progress_every_s: float = 30.0, probe=None, vtk: vtk_output.VtkRequest = None):
+        if int(checkpoint_every) != checkpoint_every or checkpoint_every < 1:
+            # the run advances in chunks of at most checkpoint_every steps, and YADE's O.run(0) has no end: 0
+            # would run to the end in one go, without progress lines, checkpoints or the step limit
+            raise ValueError(f"checkpoint_every must be a whole number of steps >= 1, not {checkpoint_every!r}")
         self.inputs = inputs
         self.vtk = vtk
         self.vtk_output = None

@@ -49,7 +49,7 @@ class Crushing:
     inputs : CrushingInputs
     checkpoint_dir : str, optional
     checkpoint_every : int, optional
-        [steps].
+        [steps], >= 1; the run also advances in chunks of at most this many steps.
     progress : callable, optional
         Called with a dict (iteration, gap [m], load [N], fragments, events, steps_per_s,
         elapsed_s, fraction: load / target) every ``progress_every_s`` seconds.
@@ -60,6 +60,12 @@ class Crushing:
         and at the end; the plates are ``bottom`` and ``top``, the grains the grain or its
         fragments. Not part of the checkpoint key: a run resumes with or without it.
 
+    Raises
+    ------
+    ValueError
+        If ``checkpoint_every`` is not a whole number >= 1 (0 would run to the end without progress,
+        checkpoints or step limit).
+
     Attributes
     ----------
     vtk_output : VtkOutput or None
@@ -68,6 +74,10 @@ class Crushing:
 
     def __init__(self, inputs: CrushingInputs, checkpoint_dir: str = None, checkpoint_every: int = 50_000,
                  progress=None, progress_every_s: float = 30.0, vtk: vtk_output.VtkRequest = None):
+        if int(checkpoint_every) != checkpoint_every or checkpoint_every < 1:
+            # the run advances in chunks of at most checkpoint_every steps, and YADE's O.run(0) has no end: 0
+            # would run to the end in one go, without progress lines, checkpoints or the step limit
+            raise ValueError(f"checkpoint_every must be a whole number of steps >= 1, not {checkpoint_every!r}")
         self.inputs = inputs
         self.vtk = vtk
         self.vtk_output = None
