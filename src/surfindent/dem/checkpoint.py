@@ -115,6 +115,32 @@ def write(folder: str, key: dict, records: dict, snapshots: dict, state: dict) -
     return os.path.join(folder, scene)
 
 
+def check_interval(every) -> int:
+    """A checkpoint interval a run can advance by: a whole number of steps >= 1.
+
+    The scenarios advance in chunks of at most ``every`` steps, and YADE's ``O.run(0)``
+    has no end: 0 would run to the end in one go, without progress lines, checkpoints or
+    the step limit.
+
+    Parameters
+    ----------
+    every : int
+        [steps].
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    ValueError
+        If ``every`` is not a whole number >= 1.
+    """
+    if int(every) != every or every < 1:
+        raise ValueError(f"checkpoint_every must be a whole number of steps >= 1, not {every!r}")
+    return int(every)
+
+
 def write_and_reload(folder: str, key: dict, records: dict, snapshots: dict, state: dict) -> None:
     """:func:`write`, then read the scene straight back with ``O.load``.
 

@@ -79,8 +79,7 @@ class Compression:
     Raises
     ------
     ValueError
-        If ``checkpoint_every`` is not a whole number >= 1 (0 would run to the end without progress,
-        checkpoints or step limit).
+        If ``checkpoint_every`` is not a whole number >= 1 (:func:`~surfindent.dem.checkpoint.check_interval`).
 
     Attributes
     ----------
@@ -94,10 +93,6 @@ class Compression:
 
     def __init__(self, inputs: CompressionInputs, checkpoint_dir: str = None, checkpoint_every: int = 20_000,
                  progress=None, progress_every_s: float = 30.0, probe=None, vtk: vtk_output.VtkRequest = None):
-        if int(checkpoint_every) != checkpoint_every or checkpoint_every < 1:
-            # the run advances in chunks of at most checkpoint_every steps, and YADE's O.run(0) has no end: 0
-            # would run to the end in one go, without progress lines, checkpoints or the step limit
-            raise ValueError(f"checkpoint_every must be a whole number of steps >= 1, not {checkpoint_every!r}")
         self.inputs = inputs
         self.vtk = vtk
         self.vtk_output = None
@@ -106,7 +101,7 @@ class Compression:
         self.d43 = volume_mean_diameter(self.smp.radii)
         self.area = self.smp.box**2
         self.checkpoint_dir = checkpoint_dir
-        self.checkpoint_every = checkpoint_every
+        self.checkpoint_every = checkpoint.check_interval(checkpoint_every)
         self.progress = progress
         self.progress_every_s = progress_every_s
         self.probe = probe

@@ -63,8 +63,7 @@ class Crushing:
     Raises
     ------
     ValueError
-        If ``checkpoint_every`` is not a whole number >= 1 (0 would run to the end without progress,
-        checkpoints or step limit).
+        If ``checkpoint_every`` is not a whole number >= 1 (:func:`~surfindent.dem.checkpoint.check_interval`).
 
     Attributes
     ----------
@@ -74,15 +73,11 @@ class Crushing:
 
     def __init__(self, inputs: CrushingInputs, checkpoint_dir: str = None, checkpoint_every: int = 50_000,
                  progress=None, progress_every_s: float = 30.0, vtk: vtk_output.VtkRequest = None):
-        if int(checkpoint_every) != checkpoint_every or checkpoint_every < 1:
-            # the run advances in chunks of at most checkpoint_every steps, and YADE's O.run(0) has no end: 0
-            # would run to the end in one go, without progress lines, checkpoints or the step limit
-            raise ValueError(f"checkpoint_every must be a whole number of steps >= 1, not {checkpoint_every!r}")
         self.inputs = inputs
         self.vtk = vtk
         self.vtk_output = None
         self.checkpoint_dir = checkpoint_dir
-        self.checkpoint_every = checkpoint_every
+        self.checkpoint_every = checkpoint.check_interval(checkpoint_every)
         self.progress = progress
         self.progress_every_s = progress_every_s
         self.rec = {k: [] for k in RECORDED}

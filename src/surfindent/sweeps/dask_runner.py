@@ -6,7 +6,7 @@ the ``yade`` launcher, so the run opens no port). dask places the runs on its wo
 module adds what dask does not give:
 
 - **resume**: a run whose file is complete and was made with the same arguments (those in
-  :data:`IGNORED` aside: they do not change a result) is skipped (:func:`resume_state`); one
+  :data:`IGNORED` aside: they change a result by round-off at most) is skipped (:func:`resume_state`); one
   made with other arguments is a conflict the caller decides on;
 - **atomic results**: the scenarios write their HDF5 file under a temporary name and rename
   it when complete, so a killed run leaves no file that looks finished;
