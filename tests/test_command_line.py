@@ -148,6 +148,14 @@ def test_bad_measurement_files_are_one_line_errors(tmp_path):
         assert_one_line_error(script("calibration", "fit", "--measurements", path), expect[name])
 
 
+def test_a_run_name_not_in_the_summary_is_a_one_line_error(tmp_path):
+    """fig14 --runs with a name the (committed) crushing summary lacks: it raised a KeyError."""
+    p = script("crushing_figures", "fig14", "--runs", "GB_full_rigid_wet", "GB_nope",
+               env={"SURFINDENT_OUT": str(tmp_path)})
+    assert_one_line_error(p, "--runs", "GB_nope", "GB_full_H2.5_wet")
+    assert not glob.glob(str(tmp_path / "**" / "*.png"), recursive=True)
+
+
 def test_depths_in_micrometres_get_a_message_about_units(tmp_path):
     src = os.path.join(ROOT, "data", "results", "calibration", "synthetic_measurements.csv")
     lines = open(src).read().splitlines()

@@ -17,6 +17,7 @@ from file_checks import assert_self_described
 from surfindent.io.hdf5 import decode_attr
 from surfindent.io.tables import read_csv
 from surfindent.models import breakage
+from surfindent.reports.crushing_figures import figure_groups, label
 from surfindent.scenarios import crushing
 
 pytestmark = pytest.mark.yade
@@ -221,6 +222,22 @@ def test_a_killed_run_resumes_to_the_same_result(tmp_path):
             np.testing.assert_array_equal(a[name][()], b[name][()], err_msg=name)
         np.testing.assert_array_equal(a["bottom/depth"][()], b["bottom/depth"][()])
         np.testing.assert_array_equal(a["fragments/position"][()], b["fragments/position"][()])
+
+
+def test_fig14_puts_load_and_speed_variants_in_their_own_figure_beside_the_run_they_vary():
+    def run(sand, plates, hardness=2.5e9, wet=True, load=1.0, speed=0.5, **more):
+        return {"inputs": dict(sand=sand, plates=plates, hardness=hardness, wet=wet, load_factor=load,
+                               approach_speed=speed, target_force=1676.0 * load, **more)}
+    runs = {"GB_H2.5": run("GB", "indentable", density_scaling=1.0), "GB_H2.5_old": run("GB", "indentable", seed=2),
+            "GB_rigid": run("GB", "rigid"), "GB_dry": run("GB", "indentable", wet=False),
+            "GB_load0.8": run("GB", "indentable", load=0.8, density_scaling=1.0),
+            "GB_speed": run("GB", "indentable", speed=0.25), "AT_rigid": run("AT", "rigid")}
+    groups = figure_groups(runs)
+    names = {k: sorted(n for n, r in runs.items() if any(r is x for x in v)) for k, v in groups.items()}
+    assert names == {"AT": ["AT_rigid"], "GB": ["GB_H2.5", "GB_H2.5_old", "GB_dry", "GB_rigid"],
+                     "GB_sensitivity": ["GB_H2.5", "GB_load0.8", "GB_speed"]}
+    assert label(runs["GB_speed"]) == "GB, H = 2.5 GPa, wet, approach 0.25 m/s"
+    assert label(runs["GB_load0.8"]) == "GB, H = 2.5 GPa, wet, load x 0.8"
 
 
 def test_the_summary_and_fig14_read_a_run_file(tmp_path):

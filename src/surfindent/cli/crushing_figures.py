@@ -2,13 +2,15 @@
 
 summarize: reads the run files of --runs-dir (default out/crushing) into --out-dir
 (default data/results/crushing): crushing_summary.h5 and crushing_runs.csv.
-fig14: Fig. 14 of the summarized runs of a sand (fig14_<sand>.png), or of the runs named.
+fig14: Fig. 14 of the summarized runs of a sand (fig14_<sand>.png; the runs at another load
+factor or approach speed, beside the run they vary, in fig14_<sand>_sensitivity.png), or of the
+runs named (fig14_selected.png).
 """
 import os
 
 from ..io.readers import read_crushing_summary
 from ..reports import crushing_summary
-from ..reports.crushing_figures import fig14
+from ..reports.crushing_figures import fig14, figure_groups
 from . import options, outputs
 
 
@@ -29,7 +31,7 @@ def main(argv: list) -> int:
     outputs.add_report_folders(ap, "crushing")
     ap.add_argument("--sand", choices=("GB", "AT"), default=None, help="fig14: the runs of this sand (default both)")
     ap.add_argument("--runs", nargs="+", default=None,
-                    help="fig14: these runs of the summary (names; default all, by sand)")
+                    help="fig14: these runs of the summary (names; default all, by sand and sensitivity)")
     args = ap.parse_args(argv)
     os.makedirs(args.out_dir, exist_ok=True)
     if args.what == "summarize":
@@ -43,14 +45,15 @@ def main(argv: list) -> int:
     if not runs:
         options.die("no crushing summary: run `crushing_figures.py summarize` first")
     if args.runs:
-        groups = {"": [runs[n] for n in args.runs]}
+        unknown = [n for n in args.runs if n not in runs]
+        if unknown:
+            options.die(f"--runs: {', '.join(unknown)} not in the summary (it has {', '.join(sorted(runs))})")
+        groups = {"selected": [runs[n] for n in args.runs]}
     else:
-        sands = (args.sand,) if args.sand else ("GB", "AT")
-        groups = {s: [r for _, r in sorted(runs.items()) if r["inputs"]["sand"] == s] for s in sands}
-    for sand, chosen in groups.items():
-        if not chosen:
-            continue
-        path = os.path.join(args.out_dir, f"fig14_{sand or 'selected'}.png")
+        groups = {name: chosen for name, chosen in figure_groups(runs).items()
+                  if args.sand is None or name.split("_")[0] == args.sand}
+    for name, chosen in groups.items():
+        path = os.path.join(args.out_dir, f"fig14_{name}.png")
         fig14(chosen, path)
         print(f"fig14: {path} ({len(chosen)} runs)")
     return 0

@@ -11,13 +11,17 @@ from matplotlib.collections import PatchCollection
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
+from ..scenarios.crushing_scene import CrushingInputs
 from . import style
 
 style.use()
 
+#: The inputs a sensitivity run changes (:func:`figure_groups`), with their defaults.
+SENSITIVITY = {"load_factor": CrushingInputs.load_factor, "approach_speed": CrushingInputs.approach_speed}
+
 
 def label(run: dict) -> str:
-    """Legend label of a run: sand, plates, wet or dry.
+    """Legend label of a run: sand, plates, wet or dry, and a load factor or approach speed off the default.
 
     Parameters
     ----------
@@ -30,8 +34,51 @@ def label(run: dict) -> str:
     """
     inp = run["inputs"]
     plates = "rigid plates" if inp["plates"] == "rigid" else f"H = {inp['hardness'] / 1e9:g} GPa"
-    load = "" if inp["load_factor"] == 1 else f", load x {inp['load_factor']:g}"
-    return f"{inp['sand']}, {plates}, {'wet' if inp['wet'] else 'dry'}{load}"
+    load = "" if inp["load_factor"] == SENSITIVITY["load_factor"] else f", load x {inp['load_factor']:g}"
+    speed = ("" if inp["approach_speed"] == SENSITIVITY["approach_speed"]
+             else f", approach {inp['approach_speed']:g} m/s")
+    return f"{inp['sand']}, {plates}, {'wet' if inp['wet'] else 'dry'}{load}{speed}"
+
+
+def _is_variant(run: dict) -> bool:
+    return any(run["inputs"][k] != v for k, v in SENSITIVITY.items())
+
+
+def _same_but_sensitivity(a: dict, b: dict) -> bool:
+    keys = (set(a["inputs"]) | set(b["inputs"])) - set(SENSITIVITY) - {"target_force", "density_scaling"}
+    scaling = (a["inputs"].get("density_scaling", 1.0), b["inputs"].get("density_scaling", 1.0))
+    return scaling[0] == scaling[1] and all(a["inputs"].get(k) == b["inputs"].get(k) for k in keys)
+
+
+def figure_groups(runs: dict) -> dict:
+    """The runs of each Fig. 14 by default: one figure per sand, one per sand's sensitivity runs.
+
+    Parameters
+    ----------
+    runs : dict
+        Name -> run (:func:`~surfindent.io.readers.read_crushing_summary`).
+
+    Returns
+    -------
+    dict
+        Figure name (``"GB"``, ``"GB_sensitivity"``, …) -> runs in name order. A sand's figure
+        holds its runs at the default load factor and approach speed (:data:`SENSITIVITY`); its
+        sensitivity figure holds the runs that change either, each beside the default run they
+        otherwise equal (older files without ``density_scaling`` count as 1). Sands without runs
+        and sensitivity figures without variants are left out.
+    """
+    groups = {}
+    ordered = [r for _, r in sorted(runs.items())]
+    for sand in sorted({r["inputs"]["sand"] for r in ordered}):
+        own = [r for r in ordered if r["inputs"]["sand"] == sand]
+        base = [r for r in own if not _is_variant(r)]
+        variants = [r for r in own if _is_variant(r)]
+        if base:
+            groups[sand] = base
+        if variants:
+            groups[f"{sand}_sensitivity"] = [r for r in own
+                                             if r in variants or any(_same_but_sensitivity(r, v) for v in variants)]
+    return groups
 
 
 def _circles(ax, x, y, r, values=None, cmap="viridis", colour="0.6", vmin=None, vmax=None):
