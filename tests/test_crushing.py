@@ -226,7 +226,8 @@ def test_a_killed_run_resumes_to_the_same_result(tmp_path):
 
 def test_fig14_puts_load_and_speed_variants_in_their_own_figure_beside_the_run_they_vary():
     def run(sand, plates, hardness=2.5e9, wet=True, load=1.0, speed=0.5, **more):
-        return {"inputs": dict(sand=sand, plates=plates, hardness=hardness, wet=wet, load_factor=load,
+        return {"time": np.linspace(0.0, 1e-3, 3),     # arrays first, as in a summary (they broke `in`)
+                "inputs": dict(sand=sand, plates=plates, hardness=hardness, wet=wet, load_factor=load,
                                approach_speed=speed, target_force=1676.0 * load, **more)}
     runs = {"GB_H2.5": run("GB", "indentable", density_scaling=1.0), "GB_H2.5_old": run("GB", "indentable", seed=2),
             "GB_rigid": run("GB", "rigid"), "GB_dry": run("GB", "indentable", wet=False),

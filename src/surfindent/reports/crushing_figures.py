@@ -76,8 +76,8 @@ def figure_groups(runs: dict) -> dict:
         if base:
             groups[sand] = base
         if variants:
-            groups[f"{sand}_sensitivity"] = [r for r in own
-                                             if r in variants or any(_same_but_sensitivity(r, v) for v in variants)]
+            groups[f"{sand}_sensitivity"] = [r for r in own if _is_variant(r)
+                                             or any(_same_but_sensitivity(r, v) for v in variants)]
     return groups
 
 
