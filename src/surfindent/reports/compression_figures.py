@@ -220,7 +220,7 @@ def paper_figure(runs: list, png_path: str, plastic: bool) -> None:
     if legend_ax is not None:
         legend_ax.legend(*top[0].get_legend_handles_labels(), loc="center", ncol=1 if plastic else 2)
     else:
-        top[0].legend(fontsize="small", ncol=2)
+        top[0].legend(fontsize="small", loc="upper left")     # the curves rise to the right
     if plastic:
         top[1].set_ylabel("indentation volume $I_V$ [mm³]")
         top[2].set_ylabel("yielding area $A_y$ [mm²]")
