@@ -51,7 +51,7 @@ def main(argv: list) -> int:
         groups = {"selected": [runs[n] for n in args.runs]}
     else:
         groups = {name: chosen for name, chosen in figure_groups(runs).items()
-                  if args.sand is None or name.split("_")[0] == args.sand}
+                  if args.sand in (None, chosen[0]["inputs"]["sand"])}
     for name, chosen in groups.items():
         path = os.path.join(args.out_dir, f"fig14_{name}.png")
         fig14(chosen, path)
