@@ -156,7 +156,8 @@ def fig14(runs: list, png_path: str) -> None:
         :func:`~surfindent.io.readers.read_crushing_summary`).
     png_path : str
     """
-    fig = Figure(figsize=(19, 4.2 * (len(runs) + 1)))
+    height = 4.2 * (len(runs) + 1)  # inches
+    fig = Figure(figsize=(19, height))
     axes = fig.subplots(len(runs) + 1, 4, squeeze=False)
     vmax = max(max(float(r["bottom"]["depth"].max()), float(r["top"]["depth"].max())) for r in runs) * 1e6 or 1.0
     for row, run in zip(axes, runs):
@@ -184,7 +185,10 @@ def fig14(runs: list, png_path: str) -> None:
     for a in last[1:]:
         a.set_xlabel("time [ms]")
     for a in last:
-        a.legend(fontsize="small")
         a.grid(alpha=0.3)
+    # one legend under the row: in each panel it covered the curves
+    handles, labels = last[1].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=min(len(runs), 4), fontsize="medium")
     fig.suptitle("Fig. 14: a sand grain crushed between two steel plates")
-    style.save(fig, png_path)
+    fig.tight_layout(rect=(0, 0.5 / height, 1, 1))  # 0.5 inch for the legend
+    style.save(fig, png_path, layout=False)
