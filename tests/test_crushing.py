@@ -17,7 +17,7 @@ from file_checks import assert_self_described
 from surfindent.io.hdf5 import decode_attr
 from surfindent.io.tables import read_csv
 from surfindent.models import breakage
-from surfindent.reports.crushing_figures import figure_groups, label
+from surfindent.reports.crushing_figures import _history, figure_groups, label
 from surfindent.scenarios import crushing
 
 pytestmark = pytest.mark.yade
@@ -239,6 +239,31 @@ def test_fig14_puts_load_and_speed_variants_in_their_own_figure_beside_the_run_t
                      "GB_sensitivity": ["GB_H2.5", "GB_load0.8", "GB_speed"]}
     assert label(runs["GB_speed"]) == "GB, H = 2.5 GPa, wet, approach 0.25 m/s"
     assert label(runs["GB_load0.8"]) == "GB, H = 2.5 GPa, wet, load x 0.8"
+
+
+def test_fig14_history_row_draws_each_run_in_its_legend_colour_in_every_panel():
+    """A run without contacts draws no overlap histogram: the later runs' histograms took
+    its colour, so the shared legend (from the breakage panel) named the wrong curves."""
+    from matplotlib.colors import to_rgba
+    from matplotlib.figure import Figure
+
+    def run(plates, ratios, wet=True):
+        t = np.linspace(0.0, 1e-3, 5)
+        return {"time": t, "n_breaks": np.arange(5), "load_top": 1e3 * t, "iv_bottom": 1e-12 * t,
+                "overlap": {"ratio": np.asarray(ratios)},
+                "inputs": dict(sand="GB", plates=plates, hardness=2.5e9, wet=wet, load_factor=1.0,
+                               approach_speed=0.5, target_force=1676.0)}
+    runs = [run("rigid", []), run("indentable", [0.01, 0.05, 0.2]), run("rigid", [0.02, 0.1], wet=False)]
+    last = Figure().subplots(1, 4)
+    _history(last, runs)
+    handles, labels = last[1].get_legend_handles_labels()
+    legend = {lab: to_rgba(h.get_color()) for h, lab in zip(handles, labels)}
+    assert len(legend) == 3 and len(set(legend.values())) == 3
+    hist = {p.get_label(): to_rgba(p.get_edgecolor()) for p in last[0].patches}
+    assert len(hist) == 2 and all(hist[lab] == legend[lab] for lab in hist)
+    for ax in last[2:]:
+        drawn = {ln.get_label(): to_rgba(ln.get_color()) for ln in ax.get_lines() if not ln.get_label().startswith("_")}
+        assert drawn == legend
 
 
 def test_the_summary_and_fig14_read_a_run_file(tmp_path):

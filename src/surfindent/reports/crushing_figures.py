@@ -146,6 +146,34 @@ def _plate(fig, ax, run, name, vmax):
     ax.set_title(f"{name} plate: max {g['depth'].max() * 1e6:.1f} µm", fontsize="medium")
 
 
+def _history(last, runs):
+    """The last row: overlap ratios, breakage events, load and I_V of all runs, run i in colour Ci.
+
+    The colour is given per run, not taken from each panel's cycle: a run without contacts
+    draws no histogram, which shifted the later runs' colours there against the legend.
+    """
+    for i, run in enumerate(runs):
+        colour = f"C{i % 10}"
+        ratios = run["overlap"]["ratio"]
+        if len(ratios):
+            last[0].hist(ratios, bins=np.linspace(0, max(0.3, ratios.max()), 40), histtype="step", density=True,
+                         ls="-" if run["inputs"]["plates"] == "rigid" else "--", color=colour, label=label(run))
+        t = run["time"] * 1e3
+        last[1].plot(t, run["n_breaks"], color=colour, label=label(run))
+        last[2].plot(t, run["load_top"] / 1e3, color=colour, label=label(run))
+        last[2].axhline(run["inputs"]["target_force"] / 1e3, color=colour, ls=":", lw=1, zorder=3)
+        last[3].plot(t, run["iv_bottom"] * 1e9, color=colour, label=label(run))
+    last[0].set_xlabel("overlap / smaller radius [-] (solid: rigid plates)")
+    last[0].set_ylabel("probability density")
+    last[1].set_ylabel("breakage events")
+    last[2].set_ylabel("load on the top plate [kN] (dotted: target)")
+    last[3].set_ylabel("$I_V$ of the bottom plate [mm³]")
+    for a in last[1:]:
+        a.set_xlabel("time [ms]")
+    for a in last:
+        a.grid(alpha=0.3)
+
+
 def fig14(runs: list, png_path: str) -> None:
     """Fig. 14 of a set of crushing runs, saved as a PNG.
 
@@ -166,28 +194,9 @@ def fig14(runs: list, png_path: str) -> None:
         _cluster(fig, row[1], run)
         _plate(fig, row[2], run, "bottom", vmax)
         _plate(fig, row[3], run, "top", vmax)
-    last = axes[-1]
-    for run in runs:
-        ratios = run["overlap"]["ratio"]
-        if len(ratios):
-            last[0].hist(ratios, bins=np.linspace(0, max(0.3, ratios.max()), 40), histtype="step", density=True,
-                         ls="-" if run["inputs"]["plates"] == "rigid" else "--", label=label(run))
-        t = run["time"] * 1e3
-        last[1].plot(t, run["n_breaks"], label=label(run))
-        line, = last[2].plot(t, run["load_top"] / 1e3, label=label(run))
-        last[2].axhline(run["inputs"]["target_force"] / 1e3, color=line.get_color(), ls=":", lw=1, zorder=3)
-        last[3].plot(t, run["iv_bottom"] * 1e9, label=label(run))
-    last[0].set_xlabel("overlap / smaller radius [-] (solid: rigid plates)")
-    last[0].set_ylabel("probability density")
-    last[1].set_ylabel("breakage events")
-    last[2].set_ylabel("load on the top plate [kN] (dotted: target)")
-    last[3].set_ylabel("$I_V$ of the bottom plate [mm³]")
-    for a in last[1:]:
-        a.set_xlabel("time [ms]")
-    for a in last:
-        a.grid(alpha=0.3)
+    _history(axes[-1], runs)
     # one legend under the row: in each panel it covered the curves
-    handles, labels = last[1].get_legend_handles_labels()
+    handles, labels = axes[-1][1].get_legend_handles_labels()
     fig.legend(handles, labels, loc="lower center", ncol=min(len(runs), 4), fontsize="medium")
     fig.suptitle("Fig. 14: a sand grain crushed between two steel plates")
     fig.tight_layout(rect=(0, 0.5 / height, 1, 1))  # 0.5 inch for the legend
