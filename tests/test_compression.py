@@ -234,6 +234,31 @@ def test_figures_regenerate_from_the_run_files(tmp_path, whole_run_file):
     assert float(rows[0]["contacts_mean"]) == pytest.approx(np.sum(k * hist) / np.sum(hist[1:]), abs=0.005)
 
 
+def test_figs_9_and_10_give_an_ov_its_colour_whatever_grids_they_hold(monkeypatch):
+    """The colours went by the ov values present: with ov 1.5 in Fig. 9 but not yet in
+    Fig. 10, ov 2 was orange in one and blue in the other."""
+    from matplotlib.colors import to_rgba
+    from surfindent.reports import compression_figures as cf
+    drawn = []
+    monkeypatch.setattr(cf.style, "save", lambda fig, path, **kw: drawn.append(fig))
+
+    def run(ov, rs=0.25e-3):
+        path = np.linspace(0.0, 0.22e-3, 5)
+        edges = np.linspace(0.0, 90.0, 19)
+        return {"path": path, "force": 1e6 * path * ov, "indentation_volume": 0 * path, "yield_area": 0 * path,
+                "inputs": {"mode": "plastic", "rs": rs, "ov": ov},
+                "snapshots": {"contacts_hist": np.array([[0, 3, 5, 2]]), "angle_edges_deg": edges,
+                              "angle_hist": np.ones((1, 18))}}
+    colour = {}
+    for ovs in ((1.5, 2.0, 3.0), (2.0, 3.0), (3.0, 2.5)):
+        cf.paper_figure([run(ov) for ov in ovs], "unused.png", plastic=True)
+        force_axes = drawn[-1].axes[0]
+        for line in force_axes.get_lines():
+            colour.setdefault(line.get_label(), set()).add(to_rgba(line.get_color()))
+    assert all(len(c) == 1 for c in colour.values()), colour
+    assert len({next(iter(c)) for c in colour.values()}) == 4      # ov 1.5, 2, 2.5, 3: four colours
+
+
 def test_bad_inputs_are_refused_before_running():
     with pytest.raises(ValueError, match="mode"):
         compression.CompressionInputs(sample=SAMPLE, mode="soft")

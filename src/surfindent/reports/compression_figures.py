@@ -10,9 +10,31 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Rectangle
 
 from ..io.readers import read_run
+from ..models.grid import PAPER_OV
 from . import style
 
 style.use()
+
+_PALETTE = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown")
+
+
+def ov_colours(ov_values) -> dict:
+    """One colour per ov, the same in every figure whatever grids it holds.
+
+    The paper's ov (1.5, 2, 3) take the first colours, other values the next ones in
+    increasing order, so Fig. 9 and Fig. 10 agree even when one of them lacks a grid.
+
+    Parameters
+    ----------
+    ov_values : iterable of float
+
+    Returns
+    -------
+    dict
+        ov -> matplotlib colour.
+    """
+    order = list(PAPER_OV) + sorted(set(ov_values) - set(PAPER_OV))
+    return {ov: _PALETTE[order.index(ov) % len(_PALETTE)] for ov in ov_values}
 
 
 def label(run: dict) -> str:
@@ -205,7 +227,7 @@ def paper_figure(runs: list, png_path: str, plastic: bool) -> None:
     rs_values = sorted({float(r["inputs"]["rs"]) for r in grids})
     ov_values = sorted({float(r["inputs"]["ov"]) for r in grids})
     top, hist_axes, fig, legend_ax = _paper_axes(max(1, len(rs_values)), plastic)
-    colours = dict(zip(ov_values, ("tab:blue", "tab:orange", "tab:green", "tab:red")))
+    colours = ov_colours(ov_values)
     styles = dict(zip(rs_values, ("-", "--", "-.", ":")))
     for r in runs:
         if r["inputs"]["mode"] == "plane":
