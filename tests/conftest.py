@@ -56,3 +56,25 @@ def fresh_scene(request):
     yield
     O.reset()
     hooks.HOOKS.clear()
+
+
+def error_of_next_step(capfd) -> str:
+    """The error an engine raises in the next step, whether YADE re-raises it or only logs it.
+
+    YADE's ``O.wait()`` returns at once, without re-raising, when its thread has already
+    stopped by the time it looks (``py/wrapper/yadeWrapper.cpp``, ``wait()``: ``if
+    (!OMEGA.isRunning()) return``), so an exception in the first step of ``O.run(1, True)``
+    is now and then only logged ("Exception occured: ..."): measured on a busy machine, 1 in
+    300 and 6 in 1,000 first steps on YADE 2023.02a, 2 in 300 and 9 in 1,000 on 2025.2.0.
+    Fails the test if the step completed.
+    """
+    from yade import O
+    start = O.iter
+    capfd.readouterr()
+    try:
+        O.run(1, True)
+    except RuntimeError as e:
+        return str(e)
+    logged = capfd.readouterr().err
+    assert O.iter == start and "Exception occured" in logged, "the step completed without an error"
+    return logged

@@ -1,8 +1,10 @@
 """SurfaceIndentationEngine: bad input gives clear Python errors; O.save/O.load restore it."""
 import math
+import re
 
 import numpy as np
 import pytest
+from conftest import error_of_next_step
 
 from surfindent.dem import masks
 from surfindent.dem.surface import Surface
@@ -31,14 +33,13 @@ def test_bad_values_are_refused_at_construction(kw, message):
         cpp_engine(**kw)
 
 
-def test_default_construction_works_and_unset_values_fail_at_the_first_step():
+def test_default_construction_works_and_unset_values_fail_at_the_first_step(capfd):
     from yade import O
     e = cpp_engine()
     assert math.isnan(e.hardness) and tuple(e.normal) == (0, 0, -1)
     s = rain.build(rigid=True)
     O.engines = O.engines[:3] + [cpp_engine(ids=s.grid_ids, areaPerSphere=s.area_per_sphere)] + O.engines[3:]
-    with pytest.raises(RuntimeError, match="hardness must be set"):
-        O.run(1, True)
+    assert re.search("hardness must be set", error_of_next_step(capfd))
 
 
 def scene_with_engine_on(ids):
@@ -55,24 +56,22 @@ def scene_with_engine_on(ids):
     (lambda s: s.grain_ids[:1], "is dynamic"),
     ("facet", "is not a sphere"),
 ])
-def test_bad_ids_fail_at_the_first_step_with_a_clear_message(pick, message):
+def test_bad_ids_fail_at_the_first_step_with_a_clear_message(pick, message, capfd):
     from yade import O, utils
     if pick == "facet":
         def pick(s):
             return [O.bodies.append(utils.facet([(0, 0, 1e-3), (1e-3, 0, 1e-3), (0, 1e-3, 1e-3)], mask=masks.WALL))]
     scene_with_engine_on(pick)
-    with pytest.raises(RuntimeError, match=message):
-        O.run(1, True)
+    assert re.search(message, error_of_next_step(capfd))
     assert O.iter == 0
 
 
-def test_value_set_bad_after_construction_fails_at_the_next_step():
+def test_value_set_bad_after_construction_fails_at_the_next_step(capfd):
     from yade import O
     s = rain.build()
     O.run(5, True)
     s.surface.engine.hardness = -1
-    with pytest.raises(RuntimeError, match="hardness"):
-        O.run(1, True)
+    assert re.search("hardness", error_of_next_step(capfd))
 
 
 @pytest.mark.parametrize("args, message", [

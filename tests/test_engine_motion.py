@@ -6,6 +6,7 @@ pytest's process runs YADE on all the machine's cores (OMP_NUM_THREADS unset: 2 
 the engine's OpenMP loop is what these tests exercise."""
 import numpy as np
 import pytest
+from conftest import error_of_next_step
 
 from surfindent.dem import hooks
 from surfindent.dem.engines import engines, time_stepper
@@ -143,22 +144,19 @@ def test_position_motion_leaves_nothing_moving_when_the_engine_stops(how):
     np.testing.assert_array_equal(grid_z(s), z)
 
 
-def test_duplicate_ids_are_refused():
-    from yade import O
+def test_duplicate_ids_are_refused(capfd):
     s = rain.build()
     s.surface.engine.ids = s.grid_ids + s.grid_ids[:1]
-    with pytest.raises(RuntimeError, match=f"body id {s.grid_ids[0]} appears twice"):
-        O.run(1, True)
+    assert f"body id {s.grid_ids[0]} appears twice" in error_of_next_step(capfd)
 
 
-def test_ids_of_the_same_length_are_checked_again():
+def test_ids_of_the_same_length_are_checked_again(capfd):
     """Reassigning ids to a list of the same length (state kept) is validated too."""
     from yade import O
     s = rain.build()
     O.run(5, True)
     s.surface.engine.ids = s.grid_ids[:-1] + s.grain_ids[:1]
-    with pytest.raises(RuntimeError, match="is dynamic"):
-        O.run(1, True)
+    assert "is dynamic" in error_of_next_step(capfd)
 
 
 @pytest.mark.parametrize("motion", MOTIONS)
