@@ -131,6 +131,18 @@ def _prep_command(tmp_path, name):
 
 
 @pytest.mark.yade
+def test_a_checkpoint_due_at_the_last_step_leaves_the_plane_force(tmp_path):
+    """A checkpoint written when the preparation had just ended read the scene back, which
+    empties O.forces: the sample recorded plane_force 0 (seen when the end fell on a
+    checkpoint step; checkpoint_every=1 makes every unit's end one)."""
+    prep = sample.PrepInputs(preset="tiny", compaction_inertial=0.1, settle_tolerance=1.0, hold_tolerance=0.5)
+    made = sample.prepare(prep, checkpoint_dir=str(tmp_path / "ckpt"), checkpoint_every=1)
+    preload = sample.PRESETS["tiny"].preload
+    assert made["resettle_end"] == "preload"     # so the force was within hold_tolerance at the end
+    assert abs(made["plane_force"] - preload) < prep.hold_tolerance * preload
+
+
+@pytest.mark.yade
 def test_killed_preparation_resumes_to_the_same_sample(tmp_path):
     """A preparation killed after its second checkpoint and started again gives the same
     sample, bit for bit, as an uninterrupted one (tiny preset: a few grains across the box,
