@@ -125,7 +125,7 @@ def run_rain(motion: str, steps: int = 3000) -> dict:
     s = grain_rain.build(hardness=hardness, layers=3, motion=motion)
     probe = LoadProbe(hardness)
     O.engines = O.engines + [hooks.runner("rain_probe", lambda: probe(s.surface))]
-    O.run(steps, True)
+    hooks.run(steps)
     return measures(probe, s.surface.indentation_volume, s.surface.plastic_work, hardness)
 
 

@@ -48,3 +48,32 @@ def stop_after_this_step() -> None:
     """
     from yade import O
     O.stopAtIter = O.iter + 1
+
+
+def run(steps: int) -> None:
+    """``O.run(steps, True)``, raising when YADE stopped early without saying why.
+
+    YADE's ``O.wait()`` returns at once, without re-raising, when its thread has already
+    stopped by the time it looks (``py/wrapper/yadeWrapper.cpp``, ``wait()``: ``if
+    (!OMEGA.isRunning()) return``), so an engine's error in the first step of a run is now
+    and then only logged ("Exception occured: ..."; measured 6 in 1,000 first steps on YADE
+    2023.02a, 9 in 1,000 on 2025.2.0, on a busy machine) and the run would go on from a
+    scene that never moved. YADE sets ``O.stopAtIter`` back to -1 when a run reaches it (its
+    last step, or the step a hook ended with :func:`stop_after_this_step`); an error or an
+    ``O.pause()`` leaves it ahead of ``O.iter``.
+
+    Parameters
+    ----------
+    steps : int
+        Steps to run, >= 1.
+
+    Raises
+    ------
+    RuntimeError
+        YADE's own, or when the run stopped before its end with nothing re-raised.
+    """
+    from yade import O
+    O.run(steps, True)
+    if O.stopAtIter > O.iter:
+        raise RuntimeError(f"YADE stopped at step {O.iter}, before step {O.stopAtIter}, with no error passed to "
+                           "Python: the engine's error is in the log above")

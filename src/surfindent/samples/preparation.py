@@ -32,7 +32,7 @@ from dataclasses import asdict
 
 import numpy as np
 
-from ..dem import checkpoint
+from ..dem import checkpoint, hooks
 from ..dem.bodies import add_box, add_grains, frict_mat
 from ..dem.engines import engines, find_engine, time_stepper
 from ..models.granular import plane_speed, volume_mean_diameter
@@ -77,7 +77,7 @@ class _Preparation:
         energy is below 1e-4 of m g h (h: height of the sample top)."""
         from yade import O, utils
         st, prep = self.state, self.prep
-        O.run(1000, True)
+        hooks.run(1000)
         kinetic, top = _kinetic(self.grain_ids), _top(self.grain_ids)
         self._say(f"settling: step {O.iter}, unbalanced force {utils.unbalancedForce():.3g}, "
                   f"kinetic energy {kinetic:.3g} J, top {top * 1e3:.4f} mm")
@@ -101,7 +101,7 @@ class _Preparation:
         from yade import O
         st, prep = self.state, self.prep
         for _ in range(50):
-            O.run(20, True)
+            hooks.run(20)
             force = O.forces.f(st["plane"])[2]   # the grains push the plane up: force > 0
             if force >= self.preset.preload:
                 self._end_phase("compaction", "hold")
@@ -120,7 +120,7 @@ class _Preparation:
         plane = O.bodies[st["plane"]]
         speed = st["speed"] * prep.hold_speed_factor
         for _ in range(10):
-            O.run(100, True)
+            hooks.run(100)
             error = (preload - O.forces.f(st["plane"])[2]) / preload
             plane.state.vel = (0, 0, -speed * max(-1.0, min(1.0, error)))
         force = O.forces.f(st["plane"])[2]

@@ -222,7 +222,7 @@ def run(inputs: CalibrationInputs, progress=None, probe=None) -> dict:
     if probe is not None:
         O.engines = O.engines + [hooks.runner("calibration_probe", lambda: probe(surface))]
     travel = 3 * theory.ideal_plastic_depth(inputs.loads[-1], inputs.ball_radius, inputs.hardness) + 1e-4
-    O.run(int(travel / (speed * O.dt)) + 1000, True)
+    hooks.run(int(travel / (speed * O.dt)) + 1000)
     if levels:
         raise RuntimeError(f"calibration: loads {levels} N not reached within a travel of {travel * 1e3:.3g} mm")
     xy = np.array([[O.bodies[i].state.pos[0], O.bodies[i].state.pos[1]] for i in grid_ids])

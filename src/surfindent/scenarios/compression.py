@@ -275,7 +275,7 @@ class Compression:
             if O.iter - self.wall_start_iter > self.inputs.max_steps:
                 raise RuntimeError(f"compression did not reach the loading path in {self.inputs.max_steps} steps")
             t_chunk = time.time()
-            O.run(chunk, True)
+            hooks.run(chunk)
             self.state["wall_s"] += time.time() - t_chunk
             if self.checkpoint_dir and not self.state["done"] and \
                     O.iter - self.state["last_checkpoint"] >= self.checkpoint_every:

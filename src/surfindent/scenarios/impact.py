@@ -270,7 +270,7 @@ def run(inputs: ImpactInputs, progress=None, probe=None, vtk: vtk_output.VtkRequ
         writer = vtk_output.VtkOutput(vtk, plates, lambda: [ball_id])
         writer.start(resumed=False)
         vtk_output.attach("impact_vtk", writer)
-    O.run(inputs.max_steps, True)
+    hooks.run(inputs.max_steps)
     if not status["done"]:
         raise RuntimeError(f"impact did not end within {inputs.max_steps} steps")
     if writer is not None:

@@ -195,11 +195,11 @@ def run(inputs: ScratchInputs, progress=None) -> dict:
             progress(state["phase"], ball.state.pos[0], rec)
 
     O.engines = O.engines + [hooks.runner("scratch_recorder", record, iter_period=inputs.record_every)]
-    O.run(max(1, int(math.ceil(inputs.settle_periods * inputs.contact_period() / O.dt))), True)
+    hooks.run(max(1, int(math.ceil(inputs.settle_periods * inputs.contact_period() / O.dt))))
     static = surface.plastic_disp
     state["phase"] = 1
     ball.state.vel = (inputs.speed, 0.0, ball.state.vel[2])
-    O.run(max(1, int(math.ceil(inputs.length / inputs.speed / O.dt))), True)
+    hooks.run(max(1, int(math.ceil(inputs.length / inputs.speed / O.dt))))
     xy = np.array([[O.bodies[i].state.pos[0], O.bodies[i].state.pos[1]] for i in grid_ids])
     out = {k: np.array(v) for k, v in rec.items()}
     out.update(grid_x=xy[:, 0], grid_y=xy[:, 1], grid_depth=surface.plastic_disp, static_grid_depth=static,
