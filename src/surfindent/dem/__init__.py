@@ -5,7 +5,7 @@ locate          find Debian's YADE and make it importable from plain python3
 masks           collision masks
 bodies          YADE materials, grid bodies, grains, box walls
 engines         the engine list shared by every scenario, the time stepper
-hooks           run Python callables from YADE's loop
+hooks           run Python callables from YADE's loop; run n steps, raising when YADE stopped early
 reference_rule  pure-Python implementation of the flow rule
 surface         the one door to the flow rule: C++ engine or reference, and its state
 contacts        surface-grain contacts of the current scene

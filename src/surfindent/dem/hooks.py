@@ -1,4 +1,5 @@
-"""Run Python callables from inside YADE's loop (PyRunner), without global names.
+"""Run Python callables from inside YADE's loop (PyRunner), without global names, and run
+steps (:func:`run`) so that a run YADE stopped early does not pass for a finished one.
 
 A PyRunner's command is a string executed in ``__main__``; :func:`runner` registers the
 callable here under a name and gives the PyRunner a command that finds it. A scene read
