@@ -141,6 +141,31 @@ def check_interval(every) -> int:
     return int(every)
 
 
+def due(folder: str, finished: bool, iteration: int, last: int, every: int) -> bool:
+    """Whether a run writes a checkpoint now.
+
+    Only with a folder, at least ``every`` steps after the last one, and never once the run
+    is finished: :func:`write_and_reload` reads the scene back, which empties YADE's
+    ``O.forces``, so a run whose last step fell on a checkpoint step would report the
+    forces of that step as 0 (the sample preparation's ``plane_force`` did).
+
+    Parameters
+    ----------
+    folder : str or None
+        The run's checkpoint folder; None: no checkpoints.
+    finished : bool
+        The run has done its last step.
+    iteration, last, every : int
+        The current step, the step of the last checkpoint (or of the start), the interval
+        [steps].
+
+    Returns
+    -------
+    bool
+    """
+    return bool(folder) and not finished and iteration - last >= every
+
+
 def write_and_reload(folder: str, key: dict, records: dict, snapshots: dict, state: dict) -> None:
     """:func:`write`, then read the scene straight back with ``O.load``.
 

@@ -243,9 +243,7 @@ def prepare(prep: PrepInputs, progress=None, checkpoint_dir: str = None, checkpo
     units = {"settle": run.settle_unit, "compact": run.compact_unit, "hold": run.hold_unit}
     while state["phase"] != "done":
         units[state["phase"]]()
-        # none once done: reading the scene back empties O.forces, and the sample's
-        # plane_force below would read 0
-        if checkpoint_dir and state["phase"] != "done" and O.iter - state["last_checkpoint"] >= checkpoint_every:
+        if checkpoint.due(checkpoint_dir, state["phase"] == "done", O.iter, state["last_checkpoint"], checkpoint_every):
             state["last_checkpoint"] = O.iter
             state["phase_wall"] += time.time() - state["unit_t0"]
             checkpoint.write_and_reload(checkpoint_dir, key, {}, {}, state)

@@ -277,8 +277,8 @@ class Compression:
             t_chunk = time.time()
             hooks.run(chunk)
             self.state["wall_s"] += time.time() - t_chunk
-            if self.checkpoint_dir and not self.state["done"] and \
-                    O.iter - self.state["last_checkpoint"] >= self.checkpoint_every:
+            if checkpoint.due(self.checkpoint_dir, self.state["done"], O.iter, self.state["last_checkpoint"],
+                              self.checkpoint_every):
                 self.state["last_checkpoint"] = O.iter
                 if self.sc.surface is not None:
                     self.state["surface"] = self.sc.surface.checkpoint_state()

@@ -221,8 +221,8 @@ class Crushing:
             t_chunk = time.time()
             hooks.run(chunk)
             self.state["wall_s"] += time.time() - t_chunk
-            if self.checkpoint_dir and not self.state["done"] and \
-                    O.iter - self.state["last_checkpoint"] >= self.checkpoint_every:
+            if checkpoint.due(self.checkpoint_dir, self.state["done"], O.iter, self.state["last_checkpoint"],
+                              self.checkpoint_every):
                 self.state["last_checkpoint"] = O.iter
                 self.state["surfaces"] = {s.label: s.checkpoint_state() for s in (self.sc.bottom, self.sc.top)}
                 checkpoint.write_and_reload(self.checkpoint_dir, self.key(), self.rec,
