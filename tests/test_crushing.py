@@ -249,7 +249,7 @@ def test_fig14_history_row_draws_each_run_in_its_legend_colour_in_every_panel():
 
     def run(plates, ratios, wet=True):
         t = np.linspace(0.0, 1e-3, 5)
-        return {"time": t, "n_breaks": np.arange(5), "load_top": 1e3 * t, "iv_bottom": 1e-12 * t,
+        return {"time": t, "gap": 1e-3 - t / 2, "n_breaks": np.arange(5), "load_top": 1e3 * t, "iv_bottom": 1e-12 * t,
                 "overlap": {"ratio": np.asarray(ratios)},
                 "inputs": dict(sand="GB", plates=plates, hardness=2.5e9, wet=wet, load_factor=1.0,
                                approach_speed=0.5, target_force=1676.0)}
@@ -264,6 +264,27 @@ def test_fig14_history_row_draws_each_run_in_its_legend_colour_in_every_panel():
     for ax in last[2:]:
         drawn = {ln.get_label(): to_rgba(ln.get_color()) for ln in ax.get_lines() if not ln.get_label().startswith("_")}
         assert drawn == legend
+
+
+def test_fig14_draws_the_breakage_events_against_the_closing_gap():
+    """Against time, a run at half the approach speed was stretched to twice the length;
+    against the gap [mm] its breaks fall on those of the faster run when the breakage is
+    quasi-static (docs/validation.md)."""
+    from matplotlib.figure import Figure
+    t = np.linspace(0.0, 2e-3, 5)
+    runs = [{"time": t * k, "gap": 1.2e-3 - 0.25 * t, "n_breaks": np.arange(5), "load_top": t, "iv_bottom": t,
+             "overlap": {"ratio": np.array([0.01])},
+             "inputs": dict(sand="GB", plates="indentable", hardness=2.5e9, wet=True, load_factor=1.0,
+                            approach_speed=0.5 / k, target_force=1676.0)} for k in (1, 2)]
+    last = Figure().subplots(1, 4)
+    _history(last, runs)
+    lines = last[1].get_lines()
+    assert len(lines) == 2
+    for ln in lines:
+        np.testing.assert_allclose(ln.get_xdata(), (1.2e-3 - 0.25 * t) * 1e3)
+        np.testing.assert_array_equal(ln.get_ydata(), np.arange(5))
+    left, right = last[1].get_xlim()
+    assert left > right and "gap" in last[1].get_xlabel() and "[mm]" in last[1].get_xlabel()
 
 
 def test_the_summary_and_fig14_read_a_run_file(tmp_path):

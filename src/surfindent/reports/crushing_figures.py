@@ -3,8 +3,8 @@
 One row of four panels per run: a vertical cut (x-z) through the plates and the cluster at
 y = 0, the cluster seen from above (coloured by height), and each plate seen from above
 coloured by plastic depth. A last row for all runs: the overlap-ratio distributions (rigid
-against indentable plates), and breakage events and load against time. Axes in mm, µm, N,
-ms.
+against indentable plates), breakage events against the gap between the plates (so runs at
+other approach speeds compare), and load and I_V against time. Axes in mm, µm, N, ms.
 """
 import numpy as np
 from matplotlib.collections import PatchCollection
@@ -147,7 +147,8 @@ def _plate(fig, ax, run, name, vmax):
 
 
 def _history(last, runs):
-    """The last row: overlap ratios, breakage events, load and I_V of all runs, run i in colour Ci.
+    """The last row: overlap ratios, breakage events against the gap, load and I_V against time,
+    of all runs, run i in colour Ci.
 
     The colour is given per run, not taken from each panel's cycle: a run without contacts
     draws no histogram, which shifted the later runs' colours there against the legend.
@@ -159,7 +160,7 @@ def _history(last, runs):
             last[0].hist(ratios, bins=np.linspace(0, max(0.3, ratios.max()), 40), histtype="step", density=True,
                          ls="-" if run["inputs"]["plates"] == "rigid" else "--", color=colour, label=label(run))
         t = run["time"] * 1e3
-        last[1].plot(t, run["n_breaks"], color=colour, label=label(run))
+        last[1].plot(run["gap"] * 1e3, run["n_breaks"], color=colour, label=label(run))
         last[2].plot(t, run["load_top"] / 1e3, color=colour, label=label(run))
         last[2].axhline(run["inputs"]["target_force"] / 1e3, color=colour, ls=":", lw=1, zorder=3)
         last[3].plot(t, run["iv_bottom"] * 1e9, color=colour, label=label(run))
@@ -168,7 +169,9 @@ def _history(last, runs):
     last[1].set_ylabel("breakage events")
     last[2].set_ylabel("load on the top plate [kN] (dotted: target)")
     last[3].set_ylabel("$I_V$ of the bottom plate [mm³]")
-    for a in last[1:]:
+    last[1].set_xlabel("gap between the plates [mm] (closing to the right)")
+    last[1].invert_xaxis()
+    for a in last[2:]:
         a.set_xlabel("time [ms]")
     for a in last:
         a.grid(alpha=0.3)
