@@ -14,7 +14,7 @@ import pytest
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "src"))
 
-from surfindent.dem import locate  # noqa: E402
+from surfindent.dem import hooks, locate  # noqa: E402
 
 PREFIX = os.environ.get("SURFINDENT_YADE_PREFIX", os.path.join(ROOT, "build", "prefix"))
 YADE_LOADED = False
@@ -51,7 +51,6 @@ def fresh_scene(request):
         yield
         return
     from yade import O
-    from surfindent.dem import hooks
     O.reset()
     yield
     O.reset()
@@ -61,20 +60,21 @@ def fresh_scene(request):
 def error_of_next_step(capfd) -> str:
     """The error an engine raises in the next step, whether YADE re-raises it or only logs it.
 
-    YADE's ``O.wait()`` returns at once, without re-raising, when its thread has already
-    stopped by the time it looks (``py/wrapper/yadeWrapper.cpp``, ``wait()``: ``if
-    (!OMEGA.isRunning()) return``), so an exception in the first step of ``O.run(1, True)``
-    is now and then only logged ("Exception occured: ..."): measured on a busy machine, 1 in
-    300 and 6 in 1,000 first steps on YADE 2023.02a, 2 in 300 and 9 in 1,000 on 2025.2.0.
-    Fails the test if the step completed.
+    :func:`surfindent.dem.hooks.run` raises either way; when YADE's ``O.wait()`` missed the
+    engine's error (see there), its message is only in the log. Fails the test if the step
+    completed.
     """
     from yade import O
     start = O.iter
     capfd.readouterr()
     try:
-        O.run(1, True)
+        hooks.run(1)
     except RuntimeError as e:
-        return str(e)
-    logged = capfd.readouterr().err
-    assert O.iter == start and "Exception occured" in logged, "the step completed without an error"
-    return logged
+        message = str(e)
+    else:
+        pytest.fail("the step completed without an error")
+    if "with no error passed to Python" in message:
+        message = capfd.readouterr().err
+        assert "Exception occured" in message
+    assert O.iter == start
+    return message

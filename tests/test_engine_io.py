@@ -1,6 +1,5 @@
 """SurfaceIndentationEngine: bad input gives clear Python errors; O.save/O.load restore it."""
 import math
-import re
 
 import numpy as np
 import pytest
@@ -39,7 +38,7 @@ def test_default_construction_works_and_unset_values_fail_at_the_first_step(capf
     assert math.isnan(e.hardness) and tuple(e.normal) == (0, 0, -1)
     s = rain.build(rigid=True)
     O.engines = O.engines[:3] + [cpp_engine(ids=s.grid_ids, areaPerSphere=s.area_per_sphere)] + O.engines[3:]
-    assert re.search("hardness must be set", error_of_next_step(capfd))
+    assert "hardness must be set" in error_of_next_step(capfd)
 
 
 def scene_with_engine_on(ids):
@@ -62,7 +61,7 @@ def test_bad_ids_fail_at_the_first_step_with_a_clear_message(pick, message, capf
         def pick(s):
             return [O.bodies.append(utils.facet([(0, 0, 1e-3), (1e-3, 0, 1e-3), (0, 1e-3, 1e-3)], mask=masks.WALL))]
     scene_with_engine_on(pick)
-    assert re.search(message, error_of_next_step(capfd))
+    assert message in error_of_next_step(capfd)
     assert O.iter == 0
 
 
@@ -71,7 +70,7 @@ def test_value_set_bad_after_construction_fails_at_the_next_step(capfd):
     s = rain.build()
     O.run(5, True)
     s.surface.engine.hardness = -1
-    assert re.search("hardness", error_of_next_step(capfd))
+    assert "hardness" in error_of_next_step(capfd)
 
 
 @pytest.mark.parametrize("args, message", [
