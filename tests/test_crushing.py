@@ -186,8 +186,8 @@ def test_the_plates_touch_with_the_conditions_steel_friction_and_sand_with_table
     steel = frictions(sc, lambda i: {i.id1, i.id2} & top and {i.id1, i.id2} & bottom)
     assert steel == {STEEL_STEEL_FRICTION[wet]} and STEEL_STEEL_FRICTION == {True: 0.1, False: 0.35}
     sc = crushing_scene.build(inputs)
-    O.bodies[sc.grain_id].state.pos -= (0, 0, 0.01 * inputs.diameter)
-    assert frictions(sc, lambda i: sc.grain_id in (i.id1, i.id2)) == {0.4}
+    O.bodies[sc.grain_ids[0]].state.pos -= (0, 0, 0.01 * inputs.diameter)
+    assert frictions(sc, lambda i: sc.grain_ids[0] in (i.id1, i.id2)) == {0.4}
 
 
 # ---------------------------------------------------------------- one small run
@@ -236,14 +236,19 @@ def test_breakage_conserves_volume_mass_and_momentum_and_creates_no_energy(small
 @pytest.mark.slow
 def test_the_unloading_test_measures_the_bonded_clusters_and_puts_the_loaded_scene_back(small_run):
     """After the hold the top plate is lifted 0.5 mm and the scene rests: wet, the bonds hold the pieces together
-    (more than the heaviest piece in the largest bonded cluster); dry there are no bonds, so the share is the heaviest
-    fragment's mass share, here from the radii (one density). Then the loaded scene is back: the fragments where
+    (more than the heaviest piece in the largest bonded cluster). Then the loaded scene is back: the fragments where
     the run file has them, the plates' gap as last recorded."""
     r = small_run["results"]
     heaviest = float(np.max(small_run["frag_r"] ** 3) / np.sum(small_run["frag_r"] ** 3))
     assert r.scalars["cluster_after_unload_share"] > heaviest + 0.1
     np.testing.assert_array_equal(small_run["frag_pos"], r.groups["fragments"]["position"])
     assert small_run["gap"] == small_run["recorded_gap"]
+
+
+@pytest.mark.slow
+def test_a_dry_crushing_unloaded_leaves_its_heaviest_fragment_as_its_largest_cluster():
+    """Dry there are no bonds, so the unloading test's share is the heaviest fragment's mass share, here from the
+    radii (one density)."""
     dry = crushing.Crushing(crushing.CrushingInputs(preset="small", hold_steps=2000, wet=False)).run().result()
     radii = dry.groups["fragments"]["radius"]
     assert dry.scalars["cluster_after_unload_share"] == pytest.approx(np.max(radii ** 3) / np.sum(radii ** 3),

@@ -133,10 +133,10 @@ def main(argv: list) -> int:
         steps, elapsed, times = _measure(c, args.seconds)
         for k, v in times.items():
             totals[k] = totals.get(k, 0.0) + v
-        fragments = len(c.grain_ids())
+        fragments = c.fragment_count()
         phases.append((name, steps, elapsed, fragments))
         print(f"{name}: {steps} steps from step {from_step} in {elapsed:.0f} s ({steps / elapsed:.4g} steps/s), "
-              f"{fragments} fragments after {len(c.breaker.events)} breaks, {len(O.bodies)} bodies, "
+              f"{fragments} fragments after {c.breaks()} breaks, {len(O.bodies)} bodies, "
               f"{len(O.interactions)} contacts, dt {O.dt:.3g} s, gap {c.gap() * 1e3:.4g} mm, "
               f"{O.numThreads} thread(s)")
     all_steps = sum(p[1] for p in phases)

@@ -72,8 +72,9 @@ def summary(result, wall_s: float) -> list:
     ----------
     result : RunResult"""
     s = result.scalars
+    agglomerate = result.inputs.get("grain") == "agglomerate"
     lines = [f"{s['steps']} steps, {s['wall_time_s']:.0f} s wall ({wall_s:.0f} s in this process); {s['fragments']} "
-             f"fragments after {s['events']} breaks",
+             f"fragments after {s['events']} {'broken grain bonds' if agglomerate else 'breaks'}",
              f"bottom plate: max depth {s['max_depth_bottom'] * 1e6:.1f} µm, I_V {s['iv_bottom'] * 1e9:.4g} mm³; "
              f"cluster {s['cluster_length'] * 1e3:.3f} mm long; plates touch: {s['plates_touch']}"]
     if s.get("cluster_after_unload_share") == s.get("cluster_after_unload_share"):      # not NaN: it was unloaded

@@ -91,17 +91,20 @@ class GrainBreaker:
         return float(sum(e["elastic_before"] - e["elastic_after"] + e["kinetic_before"] - e["kinetic_after"]
                          for e in self.events))
 
-    def register(self, ids) -> None:
+    def register(self, ids, breakable: bool = True) -> None:
         """Draw the strengths of new grains.
 
         Parameters
         ----------
         ids : sequence of int
             Sphere bodies of the scene.
+        breakable : bool, optional
+            False: looked after (:attr:`grain_ids`) but never split (an infinite strength; no draw).
         """
         from yade import O
         for i in ids:
-            self.strength[int(i)] = self.params.draw_strength(2.0 * O.bodies[i].shape.radius, self.rng)
+            self.strength[int(i)] = self.params.draw_strength(2.0 * O.bodies[i].shape.radius, self.rng) \
+                if breakable else math.inf
 
     def overstressed(self) -> list:
         """The grains whose characteristic stress exceeds their strength now.

@@ -24,7 +24,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from ..dem import checkpoint, energy, hooks, vtk_output
+from ..dem import agglomerate, checkpoint, energy, hooks, vtk_output
 from ..dem.grain_breaker import GrainBreaker
 from ..dem.contacts import load_between, sphere_overlap_ratios, touching_pairs
 from ..dem.run_loop import CheckpointedRun, Hook
@@ -48,6 +48,9 @@ REGION_MARGIN = 1e-3    # the cluster region of a plate: within 1 mm of the larg
 HOLD_BAND = 0.02        # the hold starts once the load is within 2 % of the target
 SERVO_BAND = 0.05       # full approach speed beyond 5 % load error
 INERTIAL_FROM_LOAD = 0.01   # the inertial number is reported from 1 % of the target load on
+# an agglomerate's broken bonds are marked every 10 records (a pass over all contacts: 47 ms at 22,652 contacts, 7 % of
+# a full run's step at every record); a bond broken since shows in the records and the fragments up to 10 records late
+BOND_UPDATE_RECORDS = 10
 UNLOAD_SNAPSHOT = "crushing_loaded"     # O.saveTmp's name for the loaded scene while the unloading test runs
 
 
@@ -134,6 +137,12 @@ class CrushingMeasures:
         the gap plus both plates' largest depths, the
         fragments' volume-mean diameter d0 n^(-1/3), the density the run used, the load over
         the loaded area as the pressure: an upper bound, the cluster carries it on less) [-].
+    grain_bonds_intact_share : float
+        An agglomerate's grain bonds that still hold, over all it had [-]; NaN for a sphere grain.
+
+    A sphere grain's fragments are its spheres; an agglomerate's are the clusters of its spheres joined by intact grain
+    bonds (:meth:`Crushing.fragment_diameters`): ``fragments``, ``cluster_fragments``, ``d10``-``d90`` and the onset's
+    share count those, ``events`` the broken grain bonds; the other measures are of the spheres.
     """
     max_depth_bottom: float
     max_depth_top: float
@@ -165,6 +174,7 @@ class CrushingMeasures:
     spread_r90: float
     cluster_solid_fraction: float
     inertial_number_max: float
+    grain_bonds_intact_share: float
 
 
 class Crushing(CheckpointedRun):
@@ -208,6 +218,7 @@ class Crushing(CheckpointedRun):
         self.vtk = vtk
         self.rec = {k: [] for k in RECORDED}
         self._loaded = None          # the loaded scene's result, kept while the unloading test runs
+        self._fragment_count = None  # an agglomerate's (intact bonds, fragments) when last counted
         self._unloaded = {}
 
     def run(self) -> "Crushing":
@@ -291,8 +302,9 @@ class Crushing(CheckpointedRun):
             self.vtk_output = vtk_output.VtkOutput(self.vtk, plates, self.grain_ids)
 
     def start(self) -> None:
-        """The grain's strength; the top plate closes at the approach speed."""
-        self.breaker.register([self.sc.grain_id])
+        """The grain's strength (an agglomerate's spheres never split: its bonds break); the top plate closes at the
+        approach speed."""
+        self.breaker.register(self.sc.grain_ids, breakable=self.sc.grain_bonds is None)
         self.state = dict(phase="approach", speed=self.inputs.approach_speed, hold_start=None, done=False,
                           wall_s=0.0, indent_onset=None)
         self._set_speed(self.inputs.approach_speed)
@@ -308,6 +320,8 @@ class Crushing(CheckpointedRun):
         for k in RECORDED:      # a series recorded since the checkpoint was made: unknown before
             self.rec.setdefault(k, [float("nan")] * len(self.rec["iteration"]))
         self.breaker.load_state_dict(saved.snapshots["breakage"])
+        if self.sc.grain_bonds is not None:
+            self.sc.grain_bonds = agglomerate.GrainBonds.from_state_dict(saved.snapshots["grain_bonds"])
 
     def hooks(self) -> list:
         """Plate control, breakage check, records.
@@ -348,7 +362,10 @@ class Crushing(CheckpointedRun):
         tuple
         """
         self.ledger.fold()
-        return self.rec, {"breakage": self.breaker.state_dict()}
+        snapshots = {"breakage": self.breaker.state_dict()}
+        if self.sc.grain_bonds is not None:
+            snapshots["grain_bonds"] = self.sc.grain_bonds.state_dict()
+        return self.rec, snapshots
 
     def stuck(self) -> str:
         """The message past max_steps.
@@ -368,13 +385,55 @@ class Crushing(CheckpointedRun):
             As :meth:`~surfindent.dem.run_loop.CheckpointedRun.report`.
         """
         self.progress(dict(iteration=timing["iteration"], gap=self.gap(), load=self.load(),
-                           fraction=self.load() / self.inputs.target_force, fragments=len(self.grain_ids()),
-                           events=len(self.breaker.events), steps_per_s=timing["steps_per_s"],
+                           fraction=self.load() / self.inputs.target_force, fragments=self.fragment_count(),
+                           events=self.breaks(), steps_per_s=timing["steps_per_s"],
                            elapsed_s=timing["elapsed_s"], phase=self.state["phase"]))
 
     def grain_ids(self) -> list:
-        """Ids of the grain or its fragments now (breakable or below the limit)."""
+        """Ids of the grain's spheres now: the grain or its fragments (breakable or below the limit), or the
+        agglomerate's spheres."""
         return self.breaker.grain_ids
+
+    def fragment_diameters(self, ids: list = None) -> tuple:
+        """The fragments now: spheres, or (agglomerate) clusters of spheres joined by intact grain bonds
+        (:class:`~surfindent.dem.agglomerate.GrainBonds`, as of its last update).
+
+        Parameters
+        ----------
+        ids : list, optional
+            :meth:`grain_ids` (given: the caller's).
+
+        Returns
+        -------
+        diameters : ndarray
+            Volume-equivalent diameter of each fragment [m].
+        labels : ndarray
+            Each of ``ids``' fragment (index into ``diameters``).
+        """
+        from yade import O
+        ids = self.grain_ids() if ids is None else ids
+        r3 = np.array([O.bodies[i].shape.radius for i in ids]) ** 3
+        if self.sc.grain_bonds is None:
+            return 2 * np.cbrt(r3), np.arange(len(ids))
+        labels = self.sc.grain_bonds.fragment_labels(ids)
+        return 2 * np.cbrt(np.bincount(labels, weights=r3)), labels
+
+    def fragment_count(self) -> int:
+        """The number of fragments now (:meth:`fragment_diameters`; an agglomerate's counted again only when a bond
+        broke since)."""
+        bonds = self.sc.grain_bonds
+        if bonds is None:
+            return len(self.grain_ids())
+        intact = int(bonds.intact.sum())
+        if self._fragment_count is None or self._fragment_count[0] != intact:
+            self._fragment_count = (intact, len(self.fragment_diameters()[0]))
+        return self._fragment_count[1]
+
+    def breaks(self) -> int:
+        """Breaks so far: breakage events, or (agglomerate) grain bonds broken as of their last update."""
+        if self.sc.grain_bonds is None:
+            return len(self.breaker.events)
+        return int(np.sum(~self.sc.grain_bonds.intact))
 
     # -- control
     def load(self) -> float:
@@ -410,13 +469,17 @@ class Crushing(CheckpointedRun):
         if held >= self.inputs.steps(self.inputs.hold_steps) and abs(error) < HOLD_BAND:
             self._set_speed(0.0)
             self.state["done"] = True
+            if self.sc.grain_bonds is not None:
+                self.sc.grain_bonds.update()        # the last record's fragments are the run's
             self._record()
             hooks.stop_after_this_step()
         if self.state["indent_onset"] is None and \
                 max(self.sc.bottom.plastic_disp.max(), self.sc.top.plastic_disp.max()) >= ONSET_DEPTH:
-            radii = np.array([O.bodies[i].shape.radius for i in self.grain_ids()])
-            self.state["indent_onset"] = dict(iteration=O.iter, fragments=int(len(radii)), load=self.load(),
-                                              below_limit=float(np.mean(2 * radii < self.inputs.d_limit)))
+            if self.sc.grain_bonds is not None:
+                self.sc.grain_bonds.update()
+            sizes, _ = self.fragment_diameters()
+            self.state["indent_onset"] = dict(iteration=O.iter, fragments=int(len(sizes)), load=self.load(),
+                                              below_limit=float(np.mean(sizes < self.inputs.d_limit)))
 
     def break_overstressed(self) -> None:
         """Break every overstressed grain (the breakage hook); the time step follows the fragments. A release paid by
@@ -431,7 +494,7 @@ class Crushing(CheckpointedRun):
         if self.inputs.release_budget == "breaks":
             sand, _ = energy.laws()
             paid = self.ledger.totals()["sand_release"] < self.breaker.removed_energy()
-            sand.releaseSpeed = self.inputs.release_speed if paid else 0.0
+            sand.releaseSpeed = self.inputs.grain_release_speed if paid else 0.0
 
     # -- records
     def _books(self) -> dict:
@@ -443,11 +506,13 @@ class Crushing(CheckpointedRun):
         from yade import O
         if self.state["phase"] == "unload":
             return
+        if self.sc.grain_bonds is not None and len(self.rec["iteration"]) % BOND_UPDATE_RECORDS == 0:
+            self.sc.grain_bonds.update()
         values = dict(iteration=O.iter, time=O.time, gap=self.gap(), load_top=self.load(),
                       load_bottom=float(np.sum(self.sc.bottom.load)), iv_bottom=self.sc.bottom.indentation_volume,
                       iv_top=self.sc.top.indentation_volume, depth_bottom=float(self.sc.bottom.plastic_disp.max()),
-                      depth_top=float(self.sc.top.plastic_disp.max()), n_fragments=len(self.grain_ids()),
-                      n_breaks=len(self.breaker.events), dt=O.dt, speed=self.state["speed"], wall_time=self.wall_s(),
+                      depth_top=float(self.sc.top.plastic_disp.max()), n_fragments=self.fragment_count(),
+                      n_breaks=self.breaks(), dt=O.dt, speed=self.state["speed"], wall_time=self.wall_s(),
                       **{f"energy_{k}": v for k, v in self._books().items()})
         for k, v in values.items():
             self.rec[k].append(v)
@@ -465,13 +530,17 @@ class Crushing(CheckpointedRun):
         rad = np.array([O.bodies[i].shape.radius for i in ids])
         labels = clusters.cluster_labels(len(ids), touching_pairs(ids))
         biggest = labels == 0
+        bonds = self.sc.grain_bonds
+        if bonds is not None:
+            bonds.update()
+        sizes, fragment_of = self.fragment_diameters(ids)
         n_touch, plate_load = load_between(self.sc.top_ids, self.sc.bottom_ids)    # > 0: pushes the top plate up
         ratios = sphere_overlap_ratios(ids)
         onset = self.state.get("indent_onset")
         books = self._books()
         outside = outside_plates(pos, self.inputs)
         off = int(np.sum(outside))
-        d10, d50, d90 = fragment_sizes.mass_percentiles(2 * rad)
+        d10, d50, d90 = fragment_sizes.mass_percentiles(sizes)
         region = {}
         for name, s, plate in (("bottom", self.sc.bottom, self.sc.bottom_ids), ("top", self.sc.top, self.sc.top_ids)):
             xy = np.array([tuple(O.bodies[i].state.pos)[:2] for i in plate])
@@ -484,7 +553,7 @@ class Crushing(CheckpointedRun):
                                 iv_bottom_region=region["bottom"], iv_top_region=region["top"],
                                 plates_touch=bool(n_touch > 0), plate_contacts=n_touch, plate_load=plate_load,
                                 plate_contact_load_share=float(plate_load / load) if load > 0 else 0.0,
-                                fragments=len(ids), cluster_fragments=int(biggest.sum()),
+                                fragments=len(sizes), cluster_fragments=len(np.unique(fragment_of[biggest])),
                                 cluster_length=clusters.in_plane_length(pos[biggest], rad[biggest]),
                                 cluster_height=clusters.height(pos[biggest], rad[biggest]),
                                 overlap_ratio_p80=float(np.percentile(ratios, 80)) if len(ratios) else 0.0,
@@ -497,12 +566,14 @@ class Crushing(CheckpointedRun):
                                 else float("nan"),
                                 energy_release_share=books["release"] / books["work_in"] if books["work_in"] > 0
                                 else float("nan"),
-                                events=len(self.breaker.events), fragments_off_plates=off,
+                                events=self.breaks(), fragments_off_plates=off,
                                 off_plates_mass_share=float(np.sum(rad[outside] ** 3) / np.sum(rad ** 3)),
                                 spread_r90=clusters.mass_radius(pos, rad, 0.9),
                                 cluster_solid_fraction=clusters.solid_fraction(pos[biggest], rad[biggest],
                                                                                float(rad.min()) / 4),
-                                inertial_number_max=self._inertial_number_max())
+                                inertial_number_max=self._inertial_number_max(),
+                                grain_bonds_intact_share=float(np.mean(bonds.intact)) if bonds is not None and
+                                len(bonds.intact) else float("nan"))
 
     def _inertial_number_max(self) -> float:
         rec = {k: np.asarray(self.rec[k], dtype=float)

@@ -9,6 +9,10 @@ move the top plate the same way (its rigid ``plate_velocity``). The plates touch
 other once the grain's fragments are pressed into them (masks GRID and GRID_TOP meet, by
 Hertz-Mindlin steel on steel).
 
+The grain (``grain``): one sphere, which the breakage law splits, or an agglomerate of bonded spheres
+(:mod:`surfindent.dem.agglomerate`), which breaks by its bonds; the top plate starts just above the grain's
+envelope.
+
 The load (``load_on``): "plates" (the default) is the nominal pressure times the plates'
 area, the wheel-rail pressure over a patch much larger than a grain, which the plates carry
 between them where they touch and the cluster carries where it lies; "grain" is the
@@ -33,7 +37,7 @@ import math
 from dataclasses import dataclass, replace
 from typing import Optional
 
-from ..dem import masks
+from ..dem import agglomerate, masks
 from ..dem.bodies import add_grains, add_grid, frict_mat, sand_mat
 from ..dem.engines import sand_engines, time_stepper
 from ..models.flow_rule import DEFAULT_MOTION
@@ -50,6 +54,10 @@ LOADS = ("plates", "grain")                         # what the nominal pressure 
 SAND_LAWS = ("hertz", "linear")
 RELEASE_BUDGETS = ("none", "breaks")                # what pays the rest overlaps' release (docs/model.md §5.5)
 RIGID_HARDNESS = 1e30                               # a surface that never yields [Pa]
+GRAINS = ("sphere", "agglomerate")                  # the grain's representation (docs/model.md §5.5)
+# the agglomerate's grain bonds: the strength at which a 0.8 mm grain of 80 um spheres (seed 1, dry) peaks at the
+# breakage law's sigma_0 d^2 = 55 N between rigid plates (docs/validation.md, "A grain of bonded spheres") [Pa]
+GRAIN_BOND_STRENGTH = 1.4e9
 # the collider's Verlet distance, in breakage limits: YADE's default (half the smallest radius
 # when the scene is built, here a grid sphere's 75 um) gave every fragment of 0.05-0.1 mm a
 # bound larger than itself: 26,800 potential contacts beside 6,433 real ones at 1,900 fragments
@@ -122,13 +130,32 @@ class CrushingInputs:
     sand_law: str = choice(SAND_LAWS, "sand-sand elasticity: hertz (the paper's Hertz-Mindlin) or linear (YADE's "
                                       "cohesive-frictional stiffness)", tag=lambda v, i: v,
                            label=lambda v: f"{v} sand law").field("hertz")
+    grain: str = choice(GRAINS, "the grain: sphere (one sphere, split by the breakage law when overstressed) or "
+                                "agglomerate (a dense pack of spheres of --subsphere-diameter joined by bonds of "
+                                "--grain-bond-strength; it breaks by its bonds, no sphere splits)",
+                        tag=lambda v, i: "" if v == "sphere" else "agglo", label=lambda v: f"{v} grain",
+                        added=True).field("sphere")
+    subsphere_diameter: float = number("mm", "mean diameter of the agglomerate's spheres (+-20 %), before they are "
+                                             "scaled to the grain's volume", 0.005, 10.0,
+                                       hint="the diameter is typed in mm (0.08, not 8e-5)",
+                                       tag=lambda v, i: f"sub{v * 1e6:g}um" if i.grain == "agglomerate" else "",
+                                       label=lambda v: f"spheres {v * 1e6:g} um", added=True).field(80e-6)
+    grain_bond_strength: float = number("MPa", "strength of the agglomerate's grain bonds (force: strength x the "
+                                               "smaller radius^2, in tension and in shear)", 1.0, 1e6,
+                                        hint="the bond strength is typed in MPa (1400, not 1.4e9)",
+                                        tag=lambda v, i: f"bond{v / 1e6:g}" if i.grain == "agglomerate" else "",
+                                        label=lambda v: f"grain bonds {v / 1e6:g} MPa",
+                                        added=True).field(GRAIN_BOND_STRENGTH)
+    grain_bond_gap: float = number("-", "the agglomerate's spheres closer than this times their radii's sum are "
+                                        "bonded", 1.0, 1.5, cli=False, added=True).field(1.02)
     split: str = choice(PATTERNS, "fragments of a break: halves (two equal spheres, McDowell & de Bono 2013) or "
                                   "uneven (two pieces, volume fraction uniform in [f, 1-f], --split-min-fraction f)",
                         tag=lambda v, i: v, label=lambda v: f"{v} split").field(BreakageLaw.pattern)
     split_min_fraction: float = number("-", "smallest volume fraction of a piece of the uneven split", 1e-3,
                                        0.5).field(BreakageLaw.min_fraction)
     release_speed: float = number("m/s", "speed at which the overlapping fragments of a break push apart (0: they "
-                                         "stay overlapped until their contact opens)", 0.0, 100.0).field(1.0)
+                                         "stay overlapped until their contact opens; a sphere grain's: an "
+                                         "agglomerate releases nothing)", 0.0, 100.0).field(1.0)
     release_budget: str = choice(RELEASE_BUDGETS, "what pays the release: none (it runs at its speed and creates "
                                                   "energy) or breaks (it runs only while it has put back less than the "
                                                   "energy the breaks removed; the rest stays overlapped)",
@@ -157,7 +184,8 @@ class CrushingInputs:
     check_every: int = integer("period of the breakage check", unit="steps", cli=False).field(100)
     control_every: int = integer("period of the plate control", unit="steps", cli=False).field(10)
     record_every: int = integer("period of the records", unit="steps", cli=False).field(100)
-    seed: int = SEED.field(1, help="seed of the grains' and fragments' strengths", label=lambda v: f"seed {v}")
+    seed: int = SEED.field(1, help="seed of the grains' and fragments' strengths and of the agglomerate's pack",
+                           label=lambda v: f"seed {v}")
     sigma_ref: float = number("MPa", "characteristic strength at d_ref (inf: unbreakable)", 0.01, float("inf"),
                               cli=False).field(BreakageLaw.sigma_ref)
     d_ref: float = number("mm", "reference diameter of the strength", 1e-3, 100.0,
@@ -188,6 +216,9 @@ class CrushingInputs:
             self.breakage_law()        # the strength and the fragment pattern, checked where they are defined
         except ValueError as e:
             raise ValueError(f"crushing: {e}") from None
+        if self.grain == "agglomerate" and self.subsphere_diameter > self.diameter / 3:
+            raise ValueError(f"crushing: subsphere_diameter must be at most a third of the grain "
+                             f"({self.diameter * 1e3 / 3:.4g} mm), got {self.subsphere_diameter * 1e3:g} mm")
         self.grid_spec()         # refuses a grid too large to build, before anything is allocated
 
     def steps(self, n: int) -> int:
@@ -208,6 +239,13 @@ class CrushingInputs:
     def diameter(self) -> float:
         """Initial grain diameter d0 [m]: ``grain_diameter``, or the sand's."""
         return GRAIN_DIAMETERS[self.sand] if self.grain_diameter is None else self.grain_diameter
+
+    @property
+    def grain_release_speed(self) -> float:
+        """The speed the rest overlaps are released at [m/s]: ``release_speed`` for a sphere grain, 0 for an
+        agglomerate (nothing starts overlapped: its bonds are made forceless at their distance, every later contact
+        is found as it starts; a release would pull the bonds across their gaps)."""
+        return self.release_speed if self.grain == "sphere" else 0.0
 
     @property
     def d_limit(self) -> float:
@@ -263,8 +301,9 @@ class CrushingInputs:
 
 @dataclass
 class CrushingScene:
-    """Body ids and handles of a built crushing scene (``grain_id`` None: the plates alone)."""
-    grain_id: Optional[int]
+    """Body ids and handles of a built crushing scene (``grain_ids`` empty: the plates alone; one sphere, or an
+    agglomerate's spheres and its ``grain_bonds``)."""
+    grain_ids: list
     bottom_ids: list
     top_ids: list
     area_per_sphere: float
@@ -272,6 +311,7 @@ class CrushingScene:
     top: Surface
     grain_material: object
     steel_material: object
+    grain_bonds: Optional[agglomerate.GrainBonds] = None
 
 
 def build(inputs: CrushingInputs, with_grain: bool = True) -> CrushingScene:
@@ -282,7 +322,7 @@ def build(inputs: CrushingInputs, with_grain: bool = True) -> CrushingScene:
     inputs : CrushingInputs
     with_grain : bool, optional
         False: the plates alone, the top one's free face just above the bottom one's (the
-        shearing's unsanded reference); ``grain_id`` is then None.
+        shearing's unsanded reference); ``grain_ids`` is then empty.
 
     Returns
     -------
@@ -295,12 +335,19 @@ def build(inputs: CrushingInputs, with_grain: bool = True) -> CrushingScene:
     O.materials.append([steel, grain_mat])
     d0 = inputs.diameter
     gap = 1e-6 * d0
+    pack = None
+    if with_grain and inputs.grain == "agglomerate":
+        pack = agglomerate.dense_pack(d0, inputs.subsphere_diameter, inputs.seed)
+    height = 2 * agglomerate.envelope_radius(*pack) if pack is not None else d0     # the grain's, before loading
     bottom_spec = inputs.grid_spec()
-    top_spec = inputs.grid_spec(top_z=(d0 if with_grain else 0.0) + 2 * gap, facing="down")
+    top_spec = inputs.grid_spec(top_z=(height if with_grain else 0.0) + 2 * gap, facing="down")
     bottom_ids, props = add_grid(bottom_spec, material=steel, mask=masks.GRID)
     top_ids, _ = add_grid(top_spec, material=steel, mask=masks.GRID_TOP)
     a_s = scene_area_per_sphere(bottom_spec, props)
-    grain_id = add_grains([(0.0, 0.0, d0 / 2 + gap)], [d0 / 2], grain_mat)[0] if with_grain else None
+    if pack is not None:
+        grain_ids = add_grains(pack[0] + (0.0, 0.0, height / 2 + gap), pack[1], grain_mat)
+    else:
+        grain_ids = add_grains([(0.0, 0.0, d0 / 2 + gap)], [d0 / 2], grain_mat) if with_grain else []
     hardness = inputs.hardness if inputs.plates == "indentable" else RIGID_HARDNESS
     rule = dict(implementation=inputs.implementation, motion=inputs.motion)
     bottom = Surface(bottom_ids, hardness, a_s, BOTTOM, label="bottom", **rule)
@@ -312,11 +359,14 @@ def build(inputs: CrushingInputs, with_grain: bool = True) -> CrushingScene:
     O.trackEnergy = True          # the energy books (surfindent.dem.energy)
     O.engines = sand_engines([bottom.engine, top.engine], restitution=sand.restitution, damping=inputs.damping,
                              steel_id=steel.id, steel_friction=STEEL_STEEL_FRICTION[inputs.wet],
-                             hertz=inputs.sand_law == "hertz", release_speed=inputs.release_speed,
+                             hertz=inputs.sand_law == "hertz", release_speed=inputs.grain_release_speed,
                              verlet_dist=VERLET_FRACTION * inputs.breakage_law().d_limit,
                              time_stepper=time_stepper(inputs.dt_safety, dt_max))
     O.dt = inputs.dt_safety * dt_max
-    return CrushingScene(grain_id, bottom_ids, top_ids, a_s, bottom, top, grain_mat, steel)
+    bonds = None
+    if pack is not None:
+        bonds = agglomerate.GrainBonds.create(grain_ids, *pack, inputs.grain_bond_strength, inputs.grain_bond_gap)
+    return CrushingScene(grain_ids, bottom_ids, top_ids, a_s, bottom, top, grain_mat, steel, bonds)
 
 
 def inputs_dict(inputs: CrushingInputs) -> dict:

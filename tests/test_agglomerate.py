@@ -1,0 +1,160 @@
+"""The grain as an agglomerate of bonded spheres (surfindent.dem.agglomerate, ``--grain agglomerate``): the pack keeps
+the grain's volume whatever the thread count, a grain bond counts until it breaks, and a crushing of one keeps its
+energy books and its room (the crushing issue's acceptance: residual within 5 % of the plates' work, the cluster's
+solid fraction at most 0.95), its fragments the clusters its intact bonds hold."""
+import os
+import signal
+import subprocess
+
+import numpy as np
+import pytest
+from conftest import PREFIX
+from processes import KILL_AFTER_CHECKPOINT, checkpoint_step
+
+from surfindent.dem import agglomerate
+from surfindent.scenarios import crushing, crushing_scene
+
+pytestmark = pytest.mark.yade
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+# a 0.4 mm grain of 80 um spheres (64 spheres, 104 bonds) on the small preset's 1.2 mm plates, 900 MPa over them
+SMALL = dict(preset="small", grain="agglomerate", grain_diameter=0.4e-3, hold_steps=2000, unload_lift=0.05e-3)
+
+
+def test_the_pack_holds_the_grains_volume_and_one_seed_gives_one_pack_on_any_thread_count(monkeypatch):
+    """The spheres' volume is the grain's (to round-off), the pack centred, its envelope larger than the grain; the
+    same seed gives the same pack when the caller's YADE runs on two threads (the pack is made on one: on two, YADE's
+    randomDensePack gave 667 and 663 spheres for one seed), another seed another pack."""
+    c, r = agglomerate.dense_pack(0.4e-3, 80e-6, seed=3)
+    assert np.sum(r ** 3) == pytest.approx((0.2e-3) ** 3, rel=1e-12)
+    np.testing.assert_allclose(c.mean(axis=0), 0, atol=1e-15)
+    assert 0.2e-3 < agglomerate.envelope_radius(c, r) < 0.3e-3 and 40 < len(r) < 130
+    monkeypatch.setenv("OMP_NUM_THREADS", "2")
+    c2, r2 = agglomerate.dense_pack(0.4e-3, 80e-6, seed=3)
+    np.testing.assert_array_equal(c, c2)
+    np.testing.assert_array_equal(r, r2)
+    _, r3 = agglomerate.dense_pack(0.4e-3, 80e-6, seed=4)
+    assert len(r3) != len(r) or not np.array_equal(r3, r)
+
+
+def test_a_grain_bond_counts_until_it_breaks_and_a_wet_bond_on_its_pair_does_not():
+    """A bond of the built agglomerate pulled apart breaks (its pair leaves the fragment); pushed back into contact
+    the pair gets a wet bond (the wet conditions' strength, not the grain bond's), which does not make it one
+    fragment again. The rest hold: one fragment of all but the sphere pulled away."""
+    from yade import O
+    inputs = crushing.CrushingInputs(**SMALL)
+    sc = crushing_scene.build(inputs)
+    bonds = sc.grain_bonds
+    assert bonds.update() == len(bonds.pairs) and len(np.unique(bonds.fragment_labels(sc.grain_ids))) == 1
+    counts = np.bincount(bonds.pairs.ravel())
+    a, b = next((int(a), int(b)) for a, b in bonds.pairs if counts[b] == 1)    # b: a sphere held by this bond only
+    home = O.bodies[b].state.pos
+    O.bodies[b].state.pos = home + (O.bodies[b].state.pos - O.bodies[a].state.pos) * 0.2
+    O.step()
+    assert bonds.update() == len(bonds.pairs) - 1
+    O.step()                    # the broken bond's contact, open, ends
+    O.bodies[b].state.pos = O.bodies[b].state.pos * 0 + home
+    O.bodies[b].state.vel = (0, 0, 0)
+    for _ in range(3):
+        O.step()
+    i = O.interactions[a, b]
+    assert i.isReal and i.phys.bonded and i.phys.normalStrength != bonds.strengths[0]       # a wet bond
+    assert bonds.update() == len(bonds.pairs) - 1
+    labels = bonds.fragment_labels(sc.grain_ids)
+    assert len(np.unique(labels)) == 2 and np.sum(labels == labels[sc.grain_ids.index(b)]) == 1
+
+
+def test_an_agglomerate_is_refused_in_one_line_when_its_spheres_are_too_large():
+    with pytest.raises(ValueError, match="subsphere_diameter must be at most a third of the grain"):
+        crushing.CrushingInputs(**dict(SMALL, subsphere_diameter=0.2e-3))
+
+
+CHECKPOINT_EVERY = 100_000     # steps; the checkpoints' reloads are part of a run's path, so the resumed run's too
+
+
+@pytest.fixture(scope="module")
+def agglomerate_run(tmp_path_factory):
+    """The small agglomerate crushing, wet, checkpointed; what the tests read of its scene taken before the scene is
+    reset."""
+    from yade import O
+    run = crushing.Crushing(crushing.CrushingInputs(**SMALL), checkpoint_dir=str(tmp_path_factory.mktemp("whole")),
+                            checkpoint_every=CHECKPOINT_EVERY).run()
+    ids = run.grain_ids()
+    scene = dict(ids=ids, radii=np.array([O.bodies[i].shape.radius for i in ids]), events=list(run.breaker.events),
+                 pairs=run.sc.grain_bonds.pairs.copy(), intact=run.sc.grain_bonds.intact.copy(),
+                 target=run.inputs.target_force, diameter=run.inputs.diameter)
+    return scene, run.result(), run._books()
+
+
+@pytest.mark.slow
+def test_an_agglomerate_crushing_keeps_its_books_and_its_room(agglomerate_run):
+    """The books close within 5 % of the plates' work (measured -2.8 %; the split sphere with the default release,
+    test_energy: far outside), nothing was released, the cluster's solid fraction is at most 0.95 (measured 0.80:
+    the pack's pores are room), the spheres keep the grain's volume (no sphere splits)."""
+    scene, result, books = agglomerate_run
+    s = result.scalars
+    assert books["work_in"] > 0 and books["release"] == 0 and scene["events"] == []
+    assert abs(s["energy_residual_share"]) < 0.05, books
+    assert s["cluster_solid_fraction"] <= 0.95
+    assert s["solid_volume_ratio"] == pytest.approx(1.0, rel=1e-12)
+
+
+@pytest.mark.slow
+def test_an_agglomerates_fragments_are_the_clusters_of_its_intact_bonds(agglomerate_run):
+    """Recounted from the scene: the fragments (union of the intact grain bonds) hold the grain's volume, their number
+    and percentiles are the file's, the breaks are the broken bonds; the grain broke (more than one fragment, fewer
+    than the spheres), the load reached the target."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    from surfindent.models import fragment_sizes
+    scene, result, _ = agglomerate_run
+    s, ids = result.scalars, scene["ids"]
+    index = {b: k for k, b in enumerate(ids)}
+    kept = np.array([(index[a], index[b]) for a, b in scene["pairs"][scene["intact"]]], dtype=int).reshape(-1, 2)
+    n, labels = connected_components(coo_matrix((np.ones(len(kept)), (kept[:, 0], kept[:, 1])),
+                                                shape=(len(ids), len(ids))), directed=False)
+    d = 2 * np.cbrt(np.bincount(labels, weights=scene["radii"] ** 3))
+    assert 1 < n < len(ids) and s["fragments"] == n
+    assert np.sum(d ** 3) == pytest.approx(scene["diameter"] ** 3, rel=1e-12)
+    np.testing.assert_allclose([s["d10"], s["d50"], s["d90"]], fragment_sizes.mass_percentiles(d), rtol=1e-12)
+    broken = len(scene["pairs"]) - int(scene["intact"].sum())
+    assert s["events"] == broken == result.datasets["n_breaks"][-1] and result.datasets["n_fragments"][-1] == n
+    assert s["grain_bonds_intact_share"] == pytest.approx(scene["intact"].mean(), rel=1e-12)
+    assert abs(result.datasets["load_top"][-1] / scene["target"] - 1) < crushing.HOLD_BAND
+
+
+@pytest.mark.slow
+def test_a_wet_agglomerate_holds_together_unloaded_and_a_dry_one_less(agglomerate_run):
+    """The unloading test: wet, the fragments' wet bonds keep the greater part of the mass in one bonded cluster (the
+    tests' wet clusters survived unloading; measured 0.79 on this checkpointed path, 0.95 without checkpoints); dry
+    only the grain bonds left intact join spheres (measured 0.10)."""
+    _, wet, _ = agglomerate_run
+    dry = crushing.Crushing(crushing.CrushingInputs(**dict(SMALL, wet=False))).run().result()
+    assert wet.scalars["cluster_after_unload_share"] > 0.5
+    assert dry.scalars["cluster_after_unload_share"] < wet.scalars["cluster_after_unload_share"] - 0.2
+
+
+@pytest.mark.slow
+def test_a_killed_agglomerate_crushing_resumes_with_its_bonds(tmp_path, agglomerate_run):
+    """Killed right after its second checkpoint (SIGKILL, as a crash), after bonds broke, and started again, the
+    script's run ends as the uninterrupted one did (one thread, the same checkpoints, bit for bit): the broken bonds
+    stay broken (the checkpoint keeps them), the records, the fragments and the unloading test the same."""
+    from surfindent.io.readers import read_run
+    out, ckpt = str(tmp_path / "cut.h5"), str(tmp_path / "cut.ckpt")
+    args = ["/usr/bin/python3", os.path.join(ROOT, "scripts", "crushing.py"), "--preset", "small", "--grain",
+            "agglomerate", "--grain-diameter", "0.4", "--hold-steps", "2000", "--unload-lift", "0.05", "--out", out,
+            "--checkpoint-dir", ckpt, "--checkpoint-every", str(CHECKPOINT_EVERY), "--quiet"]
+    env = dict(os.environ, YADE_PREFIX=PREFIX, OMP_NUM_THREADS="1")
+    cut = subprocess.run(args, env=dict(env, **{KILL_AFTER_CHECKPOINT: "2"}), capture_output=True, timeout=900)
+    assert cut.returncode == -signal.SIGKILL, cut.stderr
+    assert checkpoint_step(ckpt) == 2 * CHECKPOINT_EVERY
+    done = subprocess.run(args, env=env, capture_output=True, text=True, timeout=900)
+    assert done.returncode == 0, done.stderr
+    assert f"resuming from the checkpoint at step {2 * CHECKPOINT_EVERY}" in done.stdout
+    whole, again = agglomerate_run[1], read_run(out)
+    assert 0 < whole.datasets["n_breaks"][np.searchsorted(whole.datasets["iteration"], 2 * CHECKPOINT_EVERY)] < \
+        whole.scalars["events"]
+    for name in ("gap", "load_top", "n_fragments", "n_breaks", "iv_bottom"):
+        np.testing.assert_array_equal(whole.datasets[name], again[name], err_msg=name)
+    for name in ("fragments", "events", "d50", "cluster_after_unload_share", "energy_residual_share"):
+        assert again["scalars"][name] == whole.scalars[name], name
