@@ -146,11 +146,11 @@ run_demo() {  # the demo's run, with the plugin in $PREFIX (tests/test_readme_ex
     || die "the demo failed"
 }
 
-tests() {
+tests() {  # two workers, a test file each (pytest-xdist; the slow tests are single-threaded runs): -n 1 for one
   build
-  say "tests: $PY -m pytest (Debian's Python, plugin from $PREFIX)"
+  say "tests: $PY -m pytest -n 2 --dist loadfile (Debian's Python, plugin from $PREFIX)"
   cd "$ROOT"
-  SURFINDENT_YADE_PREFIX=$PREFIX $PY -m pytest "$@"
+  SURFINDENT_YADE_PREFIX=$PREFIX $PY -m pytest -n 2 --dist loadfile "$@"
 }
 
 [ "${BASH_SOURCE[0]}" = "$0" ] || return 0    # sourced (tests/test_run_sh.py): the functions only

@@ -69,16 +69,14 @@ def test_an_agglomerate_is_refused_in_one_line_when_its_spheres_are_too_large():
         crushing.CrushingInputs(**dict(SMALL, subsphere_diameter=0.2e-3))
 
 
-CHECKPOINT_EVERY = 100_000     # steps; the checkpoints' reloads are part of a run's path, so the resumed run's too
+CHECKPOINT_EVERY = 100_000     # steps; the checkpoints' reloads are part of a run's path
 
 
 @pytest.fixture(scope="module")
-def agglomerate_run(tmp_path_factory):
-    """The small agglomerate crushing, wet, checkpointed; what the tests read of its scene taken before the scene is
-    reset."""
+def agglomerate_run():
+    """The small agglomerate crushing, wet; what the tests read of its scene taken before the scene is reset."""
     from yade import O
-    run = crushing.Crushing(crushing.CrushingInputs(**SMALL), checkpoint_dir=str(tmp_path_factory.mktemp("whole")),
-                            checkpoint_every=CHECKPOINT_EVERY).run()
+    run = crushing.Crushing(crushing.CrushingInputs(**SMALL)).run()
     ids = run.grain_ids()
     scene = dict(ids=ids, radii=np.array([O.bodies[i].shape.radius for i in ids]), events=list(run.breaker.events),
                  pairs=run.sc.grain_bonds.pairs.copy(), intact=run.sc.grain_bonds.intact.copy(),
@@ -126,8 +124,8 @@ def test_an_agglomerates_fragments_are_the_clusters_of_its_intact_bonds(agglomer
 @pytest.mark.slow
 def test_a_wet_agglomerate_holds_together_unloaded_and_a_dry_one_less(agglomerate_run):
     """The unloading test: wet, the fragments' wet bonds keep the greater part of the mass in one bonded cluster (the
-    tests' wet clusters survived unloading; measured 0.79 on this checkpointed path, 0.95 without checkpoints); dry
-    only the grain bonds left intact join spheres (measured 0.10)."""
+    tests' wet clusters survived unloading; measured 0.95, and 0.79 on the path of a run checkpointed every 100,000
+    steps); dry only the grain bonds left intact join spheres (measured 0.10)."""
     _, wet, _ = agglomerate_run
     dry = crushing.Crushing(crushing.CrushingInputs(**dict(SMALL, wet=False))).run().result()
     assert wet.scalars["cluster_after_unload_share"] > 0.5
@@ -135,26 +133,30 @@ def test_a_wet_agglomerate_holds_together_unloaded_and_a_dry_one_less(agglomerat
 
 
 @pytest.mark.slow
-def test_a_killed_agglomerate_crushing_resumes_with_its_bonds(tmp_path, agglomerate_run):
+def test_a_killed_agglomerate_crushing_resumes_with_its_bonds(tmp_path):
     """Killed right after its second checkpoint (SIGKILL, as a crash), after bonds broke, and started again, the
-    script's run ends as the uninterrupted one did (one thread, the same checkpoints, bit for bit): the broken bonds
+    script's run ends as its uninterrupted run did (one thread, the same checkpoints, bit for bit): the broken bonds
     stay broken (the checkpoint keeps them), the records, the fragments and the unloading test the same."""
     from surfindent.io.readers import read_run
-    out, ckpt = str(tmp_path / "cut.h5"), str(tmp_path / "cut.ckpt")
-    args = ["/usr/bin/python3", os.path.join(ROOT, "scripts", "crushing.py"), "--preset", "small", "--grain",
-            "agglomerate", "--grain-diameter", "0.4", "--hold-steps", "2000", "--unload-lift", "0.05", "--out", out,
-            "--checkpoint-dir", ckpt, "--checkpoint-every", str(CHECKPOINT_EVERY), "--quiet"]
+
+    def script(name):
+        out = str(tmp_path / f"{name}.h5")
+        return out, ["/usr/bin/python3", os.path.join(ROOT, "scripts", "crushing.py"), "--preset", "small", "--grain",
+                     "agglomerate", "--grain-diameter", "0.4", "--hold-steps", "2000", "--unload-lift", "0.05",
+                     "--out", out, "--checkpoint-every", str(CHECKPOINT_EVERY), "--quiet"]
     env = dict(os.environ, YADE_PREFIX=PREFIX, OMP_NUM_THREADS="1")
-    cut = subprocess.run(args, env=dict(env, **{KILL_AFTER_CHECKPOINT: "2"}), capture_output=True, timeout=900)
+    out, args = script("whole")
+    subprocess.run(args, env=env, check=True, capture_output=True, timeout=900)
+    cut_out, cut_args = script("cut")
+    cut = subprocess.run(cut_args, env=dict(env, **{KILL_AFTER_CHECKPOINT: "2"}), capture_output=True, timeout=900)
     assert cut.returncode == -signal.SIGKILL, cut.stderr
-    assert checkpoint_step(ckpt) == 2 * CHECKPOINT_EVERY
-    done = subprocess.run(args, env=env, capture_output=True, text=True, timeout=900)
+    assert checkpoint_step(cut_out[:-3] + ".ckpt") == 2 * CHECKPOINT_EVERY
+    done = subprocess.run(cut_args, env=env, capture_output=True, text=True, timeout=900)
     assert done.returncode == 0, done.stderr
     assert f"resuming from the checkpoint at step {2 * CHECKPOINT_EVERY}" in done.stdout
-    whole, again = agglomerate_run[1], read_run(out)
-    assert 0 < whole.datasets["n_breaks"][np.searchsorted(whole.datasets["iteration"], 2 * CHECKPOINT_EVERY)] < \
-        whole.scalars["events"]
+    whole, again = read_run(out), read_run(cut_out)
+    assert 0 < whole["n_breaks"][np.searchsorted(whole["iteration"], 2 * CHECKPOINT_EVERY)] < whole["scalars"]["events"]
     for name in ("gap", "load_top", "n_fragments", "n_breaks", "iv_bottom"):
-        np.testing.assert_array_equal(whole.datasets[name], again[name], err_msg=name)
+        np.testing.assert_array_equal(whole[name], again[name], err_msg=name)
     for name in ("fragments", "events", "d50", "cluster_after_unload_share", "energy_residual_share"):
-        assert again["scalars"][name] == whole.scalars[name], name
+        assert again["scalars"][name] == whole["scalars"][name], name

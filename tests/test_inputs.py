@@ -166,7 +166,8 @@ def test_the_grain_diameter_is_an_input_of_the_crushing_from_its_declaration_alo
 def test_an_input_added_later_is_left_out_of_the_checkpoint_key_at_its_default():
     """The committed final states were written before grain_diameter existed: at its default
     the crushing's key is the one they were written with, and a given diameter is a new key."""
-    later = ("grain_diameter", "release_budget", "unload", "unload_lift")
+    later = ("grain_diameter", "release_budget", "unload", "unload_lift", "grain", "subsphere_diameter",
+             "grain_bond_strength", "grain_bond_gap")
     old = {k: v for k, v in specs.to_flat(CrushingInputs()).items() if k not in later}
     assert specs.key_of(CrushingInputs()) == old
     assert specs.key_of(CrushingInputs(grain_diameter=1.2e-3))["grain_diameter"] == 1.2e-3

@@ -162,7 +162,18 @@ class GrainBonds:
 
     def fragment_labels(self, ids) -> np.ndarray:
         """Which fragment each of ``ids`` belongs to: clusters joined by intact grain bonds, as of the last
-        :meth:`update` (labels 0, 1, ... by decreasing size, :func:`surfindent.models.clusters.cluster_labels`)."""
+        :meth:`update`.
+
+        Parameters
+        ----------
+        ids : sequence of int
+            Body ids of the spheres (the agglomerates').
+
+        Returns
+        -------
+        ndarray of shape (len(ids),)
+            Labels 0, 1, ... by decreasing size (:func:`surfindent.models.clusters.cluster_labels`).
+        """
         from ..models import clusters
         index = {int(b): k for k, b in enumerate(ids)}
         kept = self.pairs[self.intact]

@@ -31,7 +31,6 @@ from ..dem.run_loop import CheckpointedRun, Hook
 from ..io.hdf5 import RunResult
 from ..models import clusters, fragment_sizes, granular
 from ..models.inputs import key_of, units_of
-from ..models.materials import SANDS
 from .crushing_scene import CrushingInputs, build, inputs_dict
 
 ENERGY = tuple(f"energy_{t}" for t in energy.TERMS)        # the books along the run (surfindent.dem.energy)
@@ -581,7 +580,7 @@ class Crushing(CheckpointedRun):
         loaded = rec["load_top"] >= INERTIAL_FROM_LOAD * self.inputs.target_force
         if not loaded.any():
             return float("nan")
-        density = SANDS[self.inputs.sand].density * self.inputs.density_scaling
+        density = self.sc.grain_material.density          # the sand's, times the run's density scaling
         height = rec["gap"] + rec["depth_bottom"] + rec["depth_top"]     # the layer, with what sank into the plates
         i = granular.inertial_number(rec["speed"][loaded], height[loaded],
                                      rec["load_top"][loaded] / self.inputs.loaded_area, density,
