@@ -25,16 +25,26 @@ def test_the_pack_holds_the_grains_volume_and_one_seed_gives_one_pack_on_any_thr
     """The spheres' volume is the grain's (to round-off), the pack centred, its envelope larger than the grain; the
     same seed gives the same pack when the caller's YADE runs on two threads (the pack is made on one: on two, YADE's
     randomDensePack gave 667 and 663 spheres for one seed), another seed another pack."""
-    c, r = agglomerate.dense_pack(0.4e-3, 80e-6, seed=3)
+    c, r = agglomerate.dense_pack(0.4e-3, 80e-6, seed=3, gap=1.02)
     assert np.sum(r ** 3) == pytest.approx((0.2e-3) ** 3, rel=1e-12)
     np.testing.assert_allclose(c.mean(axis=0), 0, atol=1e-15)
     assert 0.2e-3 < agglomerate.envelope_radius(c, r) < 0.3e-3 and 40 < len(r) < 130
     monkeypatch.setenv("OMP_NUM_THREADS", "2")
-    c2, r2 = agglomerate.dense_pack(0.4e-3, 80e-6, seed=3)
+    c2, r2 = agglomerate.dense_pack(0.4e-3, 80e-6, seed=3, gap=1.02)
     np.testing.assert_array_equal(c, c2)
     np.testing.assert_array_equal(r, r2)
-    _, r3 = agglomerate.dense_pack(0.4e-3, 80e-6, seed=4)
+    _, r3 = agglomerate.dense_pack(0.4e-3, 80e-6, seed=4, gap=1.02)
     assert len(r3) != len(r) or not np.array_equal(r3, r)
+
+
+def test_every_sphere_of_the_pack_is_bonded_into_the_one_grain():
+    """The pack's rattlers (caged spheres without a neighbour within the bonding gap: 4 of 660 in this 0.8 mm grain)
+    are left out, so that the unbroken grain is one fragment; the kept spheres still hold the grain's volume."""
+    from surfindent.models import clusters
+    c, r = agglomerate.dense_pack(0.8e-3, 80e-6, seed=1, gap=1.02)
+    labels = clusters.cluster_labels(len(r), agglomerate.bond_pairs(c, r, 1.02))
+    assert labels.max() == 0 and 600 < len(r) < 700
+    assert np.sum(r ** 3) == pytest.approx((0.4e-3) ** 3, rel=1e-12)
 
 
 def test_a_grain_bond_counts_until_it_breaks_and_a_wet_bond_on_its_pair_does_not():

@@ -27,8 +27,35 @@ PACK_CELL_SPHERES = 400     # spheres of randomDensePack's periodic cell
 PACK_FRACTION = 0.62        # the solid fraction a random dense pack reaches, sizing the envelope it fills
 
 
-def dense_pack(d0: float, dsub: float, seed: int) -> tuple:
-    """A random dense pack whose spheres' volume is that of a sphere of diameter ``d0``, centred on the origin.
+def bond_pairs(centres, radii, gap: float) -> np.ndarray:
+    """The pairs of spheres whose centres are closer than ``gap`` times their radii's sum (the bonds).
+
+    Parameters
+    ----------
+    centres : array of shape (n, 3)
+        [m].
+    radii : array of shape (n,)
+        [m].
+    gap : float
+        [-], >= 1.
+
+    Returns
+    -------
+    ndarray of shape (M, 2)
+        Indices (a < b), sorted.
+    """
+    from scipy.spatial import cKDTree
+    c, r = np.asarray(centres, dtype=float), np.asarray(radii, dtype=float)
+    pairs = np.array(sorted(cKDTree(c).query_pairs(2 * r.max() * gap)), dtype=int).reshape(-1, 2)
+    near = np.linalg.norm(c[pairs[:, 0]] - c[pairs[:, 1]], axis=1) < gap * (r[pairs[:, 0]] + r[pairs[:, 1]])
+    return pairs[near]
+
+
+def dense_pack(d0: float, dsub: float, seed: int, gap: float) -> tuple:
+    """A random dense pack of bonded spheres whose volume is that of a sphere of diameter ``d0``, centred on the
+    origin: the largest cluster of the pack joined by :func:`bond_pairs` (the pack's rattlers, spheres caged without a
+    neighbour within the gap, would be loose fragments from the start: 4 of 660 in the 0.8 mm grain), scaled to the
+    grain's volume (the bonds are the same at any scale).
 
     Parameters
     ----------
@@ -38,6 +65,8 @@ def dense_pack(d0: float, dsub: float, seed: int) -> tuple:
         Mean diameter of the pack's spheres before scaling [m] (radii uniform within +-:data:`PACK_FUZZ`).
     seed : int
         Seed of the pack.
+    gap : float
+        Bonding distance over the radii's sum [-] (:func:`bond_pairs`).
 
     Returns
     -------
@@ -56,7 +85,7 @@ def dense_pack(d0: float, dsub: float, seed: int) -> tuple:
         src = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
         env = dict(os.environ, OMP_NUM_THREADS="1", PYTHONPATH=os.pathsep.join(
             [src] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p]))
-        args = json.dumps(dict(d0=d0, dsub=dsub, seed=int(seed), out=out))
+        args = json.dumps(dict(d0=d0, dsub=dsub, seed=int(seed), gap=gap, out=out))
         done = subprocess.run([sys.executable, "-m", "surfindent.dem.agglomerate", args], env=env,
                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
         if done.returncode != 0:
@@ -66,13 +95,16 @@ def dense_pack(d0: float, dsub: float, seed: int) -> tuple:
             return f["centres"], f["radii"]
 
 
-def _pack_here(d0: float, dsub: float, seed: int) -> tuple:
+def _pack_here(d0: float, dsub: float, seed: int, gap: float) -> tuple:
     """:func:`dense_pack` in this process (on YADE's threads)."""
     from yade import pack
+    from ..models import clusters
     sphere = pack.inSphere((0.0, 0.0, 0.0), d0 / 2 / PACK_FRACTION ** (1 / 3))
     sp = pack.randomDensePack(sphere, radius=dsub / 2, rRelFuzz=PACK_FUZZ, spheresInCell=PACK_CELL_SPHERES,
                               memoizeDb=None, returnSpherePack=True, seed=seed)
     c, r = np.array([tuple(s[0]) for s in sp]), np.array([s[1] for s in sp])
+    grain = clusters.cluster_labels(len(r), bond_pairs(c, r, gap)) == 0
+    c, r = c[grain], r[grain]
     scale = ((d0 / 2) ** 3 / np.sum(r ** 3)) ** (1 / 3)
     c, r = c * scale, r * scale
     return c - c.mean(axis=0), r
@@ -131,13 +163,10 @@ class GrainBonds:
         -------
         GrainBonds
         """
-        from scipy.spatial import cKDTree
         from yade import utils
-        c, r = np.asarray(centres, dtype=float), np.asarray(radii, dtype=float)
+        r = np.asarray(radii, dtype=float)
         pairs, strengths = [], []
-        for a, b in sorted(cKDTree(c).query_pairs(2 * r.max() * gap)):
-            if np.linalg.norm(c[a] - c[b]) >= (r[a] + r[b]) * gap:
-                continue
+        for a, b in bond_pairs(centres, r, gap):
             i = utils.createInteraction(int(ids[a]), int(ids[b]))
             strength = sigma_b * min(r[a], r[b]) ** 2
             i.phys.bonded, i.phys.normalStrength, i.phys.shearStrength = True, strength, strength
@@ -195,5 +224,5 @@ if __name__ == "__main__":      # dense_pack's child process: one JSON argument 
     from surfindent.dem.locate import ensure_importable
     ensure_importable()
     kw = json.loads(sys.argv[1])
-    centres, radii = _pack_here(kw["d0"], kw["dsub"], kw["seed"])
+    centres, radii = _pack_here(kw["d0"], kw["dsub"], kw["seed"], kw["gap"])
     np.savez(kw["out"], centres=centres, radii=radii)

@@ -337,7 +337,7 @@ def build(inputs: CrushingInputs, with_grain: bool = True) -> CrushingScene:
     gap = 1e-6 * d0
     pack = None
     if with_grain and inputs.grain == "agglomerate":
-        pack = agglomerate.dense_pack(d0, inputs.subsphere_diameter, inputs.seed)
+        pack = agglomerate.dense_pack(d0, inputs.subsphere_diameter, inputs.seed, inputs.grain_bond_gap)
     height = 2 * agglomerate.envelope_radius(*pack) if pack is not None else d0     # the grain's, before loading
     bottom_spec = inputs.grid_spec()
     top_spec = inputs.grid_spec(top_z=(height if with_grain else 0.0) + 2 * gap, facing="down")
