@@ -125,6 +125,9 @@ def test_an_agglomerates_fragments_are_the_clusters_of_its_intact_bonds(agglomer
     assert 1 < n < len(ids) and s["fragments"] == n
     assert np.sum(d ** 3) == pytest.approx(scene["diameter"] ** 3, rel=1e-12)
     np.testing.assert_allclose([s["d10"], s["d50"], s["d90"]], fragment_sizes.mass_percentiles(d), rtol=1e-12)
+    in_file = result.groups["fragments"]        # the run file's spheres and their fragments give the same sizes
+    np.testing.assert_allclose(np.sort(fragment_sizes.fragment_diameters(in_file["radius"], in_file["fragment"])),
+                               np.sort(d), rtol=1e-12)
     broken = len(scene["pairs"]) - int(scene["intact"].sum())
     assert s["events"] == broken == result.datasets["n_breaks"][-1] and result.datasets["n_fragments"][-1] == n
     assert s["grain_bonds_intact_share"] == pytest.approx(scene["intact"].mean(), rel=1e-12)

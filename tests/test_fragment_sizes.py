@@ -43,3 +43,11 @@ def test_compare_gives_ratios_and_the_mass_outside_the_reference():
 def test_no_fragment_or_a_size_not_above_zero_is_refused(bad):
     with pytest.raises(ValueError, match="every diameter > 0"):
         fragment_sizes.mass_passing(bad)
+
+
+def test_a_fragment_of_spheres_has_their_summed_volume():
+    """Two unit spheres in one fragment and a third alone: diameters 2 * 2^(1/3) and 2; without labels each sphere is
+    a fragment."""
+    d = fragment_sizes.fragment_diameters([1.0, 1.0, 1.0], [0, 0, 1])
+    np.testing.assert_allclose(d, [2 * 2 ** (1 / 3), 2.0], rtol=1e-15)
+    np.testing.assert_array_equal(fragment_sizes.fragment_diameters([1.0, 0.5]), [2.0, 1.0])

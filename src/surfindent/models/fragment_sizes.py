@@ -4,9 +4,21 @@ diameter below which p % of the mass lies: for a set of fragments, the smallest 
 reaches p % (a step function: breakage by equal splits makes few distinct sizes); for a binned distribution
 (``data/sand_fragments_psd.csv``, mass uniform in diameter within a bin), the diameter where the piecewise-linear
 cumulative curve reaches p %."""
+from typing import Optional
+
 import numpy as np
 
 PERCENTILES = (10, 50, 90)
+
+
+def fragment_diameters(radii: "np.typing.ArrayLike", fragment: "Optional[np.typing.ArrayLike]" = None) -> np.ndarray:
+    """Volume-equivalent diameters [m] of fragments made of spheres of ``radii`` [m] (N,): sphere k belongs to fragment
+    ``fragment[k]`` (labels 0..F-1; None: each sphere is a fragment, the split sphere's). One density: the volume is
+    the spheres' summed volume."""
+    r3 = np.asarray(radii, dtype=float) ** 3
+    if fragment is None:
+        return 2 * np.cbrt(r3)
+    return 2 * np.cbrt(np.bincount(np.asarray(fragment, dtype=int), weights=r3))
 
 
 def mass_passing(diameters: "np.typing.ArrayLike") -> tuple:

@@ -146,7 +146,7 @@ FILE_UNITS = {
         "density_scaling", "overshoot",
         "speed_factor", "weibull_m", "snapshots", "n_grains", "seed", "sample_seed", "n_fragments", "n_breaks", "ratio",
         "mass_fraction", "solid_fraction", "inside", "contacts_hist", "angle_hist", "projected_hist",
-        "n_contacts", "fraction", "cluster", "overlap_grain_grain_max", "overlap_grain_grain_p80",
+        "n_contacts", "fraction", "cluster", "fragment", "overlap_grain_grain_max", "overlap_grain_grain_p80",
         "overlap_grain_surface_max", "overlap_grain_surface_p80", "cloud_fraction", "compaction_inertial",
         "gravity_factor", "hold_speed_factor", "hold_tolerance", "reduced_friction", "settle_tolerance",
         "lateral_coefficient", "width_ratio", "depth_ratio", "friction_coefficient", "asymmetry", "phase",

@@ -206,7 +206,8 @@ def psd_runs(groups: dict) -> list:
 
 
 def psd_figure(runs: list, psd: tuple, png_path: str) -> list:
-    """The fragments' size distributions by mass of ``runs`` (run files' contents: their ``fragments/radius``)
+    """The fragments' size distributions by mass of ``runs`` (run files' contents: their ``fragments/radius``, and
+    ``fragments/fragment`` where the fragments are clusters of spheres: an agglomerate's)
     against the binned reference ``psd`` = ``(d_min, d_max, mass_fraction)`` [m, m, -] (the compression sample's,
     ``data/sand_fragments_psd.csv``, :func:`surfindent.samples.size_distribution.read_psd`), saved as a PNG. Returns,
     per run, :func:`surfindent.models.fragment_sizes.compare` (counts, d10/d50/d90)."""
@@ -216,7 +217,7 @@ def psd_figure(runs: list, psd: tuple, png_path: str) -> list:
     ax.plot(edges * 1e6, passing * 100, color="k", lw=2, label="compression sample (data/sand_fragments_psd.csv)")
     compared = []
     for i, run in enumerate(runs):
-        d = 2 * np.asarray(run["fragments"]["radius"])
+        d = fragment_sizes.fragment_diameters(run["fragments"]["radius"], run["fragments"].get("fragment"))
         sizes, share = fragment_sizes.mass_passing(d)
         c = fragment_sizes.compare(d, *psd)
         compared.append(c)

@@ -411,11 +411,9 @@ class Crushing(CheckpointedRun):
         """
         from yade import O
         ids = self.grain_ids() if ids is None else ids
-        r3 = np.array([O.bodies[i].shape.radius for i in ids]) ** 3
-        if self.sc.grain_bonds is None:
-            return 2 * np.cbrt(r3), np.arange(len(ids))
-        labels = self.sc.grain_bonds.fragment_labels(ids)
-        return 2 * np.cbrt(np.bincount(labels, weights=r3)), labels
+        radii = [O.bodies[i].shape.radius for i in ids]
+        labels = np.arange(len(ids)) if self.sc.grain_bonds is None else self.sc.grain_bonds.fragment_labels(ids)
+        return fragment_sizes.fragment_diameters(radii, labels), labels
 
     def fragment_count(self) -> int:
         """The number of fragments now (:meth:`fragment_diameters`; an agglomerate's counted again only when a bond
@@ -594,10 +592,10 @@ class Crushing(CheckpointedRun):
         -------
         RunResult
             The inputs; the records (:data:`RECORDED`, units :data:`UNITS`); groups ``bottom`` and ``top``
-            (x, y [m], depth [m] of every sphere), ``fragments`` (position, radius, velocity,
-            cluster), ``events`` (one row per breakage), ``overlap`` (ratios of all sphere
-            contacts); the facts and :meth:`measures` of the loaded scene, and the unloading
-            test's (:meth:`unload`; NaN without it).
+            (x, y [m], depth [m] of every sphere), ``fragments`` (each sphere's position, radius, velocity,
+            cluster, and fragment: :meth:`fragment_diameters`' labels), ``events`` (one row per breakage),
+            ``overlap`` (ratios of all sphere contacts); the facts and :meth:`measures` of the loaded scene, and
+            the unloading test's (:meth:`unload`; NaN without it).
         """
         out = self._loaded if self._loaded is not None else self._result_now()
         out.scalars.update(dict(dict(cluster_after_unload_share=float("nan"), unload_rest_speed=float("nan")),
@@ -615,7 +613,8 @@ class Crushing(CheckpointedRun):
         pos = np.array([tuple(O.bodies[i].state.pos) for i in ids])
         groups["fragments"] = dict(position=pos, radius=np.array([O.bodies[i].shape.radius for i in ids]),
                                    velocity=np.array([tuple(O.bodies[i].state.vel) for i in ids]),
-                                   cluster=clusters.cluster_labels(len(ids), touching_pairs(ids)))
+                                   cluster=clusters.cluster_labels(len(ids), touching_pairs(ids)),
+                                   fragment=self.fragment_diameters(ids)[1])
         ev = self.breaker.events
         groups["events"] = {k: np.array([e[k] for e in ev], dtype=float) for k in EVENT_FIELDS} \
             if ev else {"iteration": np.zeros(0)}
