@@ -83,15 +83,19 @@ CHECKPOINT_EVERY = 100_000     # steps; the checkpoints' reloads are part of a r
 
 
 @pytest.fixture(scope="module")
-def agglomerate_run():
-    """The small agglomerate crushing, wet; what the tests read of its scene taken before the scene is reset."""
+def agglomerate_run(tmp_path_factory):
+    """The small agglomerate crushing, wet; what the tests read of its scene taken before the scene is reset, and its
+    final state (``scene["final"]``)."""
     from yade import O
     run = crushing.Crushing(crushing.CrushingInputs(**SMALL)).run()
     ids = run.grain_ids()
     scene = dict(ids=ids, radii=np.array([O.bodies[i].shape.radius for i in ids]), events=list(run.breaker.events),
                  pairs=run.sc.grain_bonds.pairs.copy(), intact=run.sc.grain_bonds.intact.copy(),
-                 target=run.inputs.target_force, diameter=run.inputs.diameter)
-    return scene, run.result(), run._books()
+                 target=run.inputs.target_force, diameter=run.inputs.diameter,
+                 final=str(tmp_path_factory.mktemp("agglomerate") / "final"))
+    result = run.result()
+    run.save_final_state(scene["final"])
+    return scene, result, run._books()
 
 
 @pytest.mark.slow
@@ -173,3 +177,32 @@ def test_a_killed_agglomerate_crushing_resumes_with_its_bonds(tmp_path):
         np.testing.assert_array_equal(whole[name], again[name], err_msg=name)
     for name in ("fragments", "events", "d50", "cluster_after_unload_share", "energy_residual_share"):
         assert again["scalars"][name] == whole["scalars"][name], name
+
+
+@pytest.mark.slow
+def test_a_sheared_agglomerate_counts_the_grain_bonds_the_shear_breaks(agglomerate_run):
+    """Sheared from the crushing's final state (0.6 mm of slip at 900 MPa), the plates break grain bonds; the shear's
+    breaks are those bonds, counted again by hand in the scene (a bond is intact while its contact is real, bonded
+    and of the grain bond's strength), less the crushing's (before: the breakage events, none); its fragments are the
+    clusters the intact bonds hold (here the shear breaks the crushing's last intact bonds: one sphere a fragment)."""
+    from yade import O
+    from surfindent.models import clusters
+    from surfindent.scenarios import shearing
+    scene, crushed, _ = agglomerate_run
+    run = shearing.Shearing(shearing.ShearInputs(crushing.CrushingInputs(**SMALL)), scene["final"]).run()
+    m = run.measures()
+    bonds = run.crushing.sc.grain_bonds
+    intact = []
+    for (a, b), strength in zip(bonds.pairs.tolist(), bonds.strengths):
+        try:
+            i = O.interactions[a, b]
+        except IndexError:
+            i = None
+        intact.append(i is not None and i.isReal and i.phys.bonded and i.phys.normalStrength == strength)
+    intact = np.array(intact)
+    assert m.breaks_during_shear == len(bonds.pairs) - intact.sum() - crushed.scalars["events"] > 0
+    index = {b: k for k, b in enumerate(scene["ids"])}
+    kept = np.array([(index[a], index[b]) for a, b in bonds.pairs[intact]], dtype=int).reshape(-1, 2)
+    fragments = clusters.cluster_labels(len(scene["ids"]), kept).max() + 1
+    run.crushing.sc.grain_bonds.update()
+    assert run.n_fragments() == fragments

@@ -361,10 +361,19 @@ class Crushing(CheckpointedRun):
         tuple
         """
         self.ledger.fold()
-        snapshots = {"breakage": self.breaker.state_dict()}
+        return self.rec, self.snapshots()
+
+    def snapshots(self) -> dict:
+        """The breakage's state and an agglomerate's bonds, as a checkpoint keeps them (JSON-able).
+
+        Returns
+        -------
+        dict
+        """
+        out = {"breakage": self.breaker.state_dict()}
         if self.sc.grain_bonds is not None:
-            snapshots["grain_bonds"] = self.sc.grain_bonds.state_dict()
-        return self.rec, snapshots
+            out["grain_bonds"] = self.sc.grain_bonds.state_dict()
+        return out
 
     def stuck(self) -> str:
         """The message past max_steps.

@@ -30,7 +30,7 @@ from typing import Optional
 
 import numpy as np
 
-from ..dem import checkpoint, hooks
+from ..dem import agglomerate, checkpoint, hooks
 from ..dem.contacts import normal_stiffness, plate_forces
 from ..dem.engines import find_engine
 from ..dem.run_loop import CheckpointedRun, Hook
@@ -41,7 +41,7 @@ from ..models.flow_rule import DEFAULT_LATERAL_COEFFICIENT
 from ..models.inputs import check, flag, from_flat, integer, key_of, nested, number, to_flat, units_of
 from ..models.materials import STEEL_STEEL_FRICTION
 from ..models.shared_inputs import LATERAL_COEFFICIENT, RULE
-from .crushing import HOLD_BAND, Crushing, off_plates
+from .crushing import BOND_UPDATE_RECORDS, HOLD_BAND, Crushing, off_plates
 from .crushing_scene import CrushingInputs, build
 
 RECORDED = ("iteration", "time", "slip", "gap", "normal_load", "tangential_load", "traction",
@@ -280,6 +280,7 @@ class Shearing(CheckpointedRun):
     def start(self) -> None:
         """Depth maps before, the friction; the slip starts (or the loading, unsanded)."""
         from yade import O
+        self._update_bonds()
         self.state = dict(phase="slip" if self.inputs.sanded else "load", hold_start=None, done=False, wall_s=0.0,
                           x0=None, breaks_before=self.n_breaks(), off_before=self.fragments_off_plates(),
                           depth_before={"bottom": self.sc.bottom.plastic_disp.tolist(),
@@ -295,6 +296,8 @@ class Shearing(CheckpointedRun):
         self.rec, self.state = saved.records, saved.state
         if self.crushing.breaker is not None:
             self.crushing.breaker.load_state_dict(saved.snapshots["breakage"])
+        if "grain_bonds" in saved.snapshots:
+            self.crushing.sc.grain_bonds = agglomerate.GrainBonds.from_state_dict(saved.snapshots["grain_bonds"])
 
     def hooks(self) -> list:
         """Plate control, breakage check (sanded), records."""
@@ -317,9 +320,8 @@ class Shearing(CheckpointedRun):
             s.use_rule(self.inputs.rule, self.inputs.lateral_coefficient)
 
     def checkpoint_records(self) -> tuple:
-        """The records, and the breakage's state."""
-        snapshots = {} if self.crushing.breaker is None else {"breakage": self.crushing.breaker.state_dict()}
-        return self.rec, snapshots
+        """The records, and the breakage's state (an agglomerate's bonds too)."""
+        return self.rec, {} if self.crushing.breaker is None else self.crushing.snapshots()
 
     def report(self, timing: dict) -> None:
         """Progress: slip, traction, normal load, phase; the time left of the slip."""
@@ -349,8 +351,20 @@ class Shearing(CheckpointedRun):
         return [] if self.crushing.breaker is None else self.crushing.grain_ids()
 
     def n_breaks(self) -> int:
-        """Breakage events so far, the crushing's included."""
-        return 0 if self.crushing.breaker is None else len(self.crushing.breaker.events)
+        """Breaks so far, the crushing's included: breakage events, or an agglomerate's broken grain bonds as of
+        their last update (:meth:`_update_bonds`)."""
+        return 0 if self.crushing.breaker is None else self.crushing.breaks()
+
+    def _update_bonds(self) -> None:
+        """Mark an agglomerate's grain bonds broken since the last call (:meth:`GrainBonds.update
+        <surfindent.dem.agglomerate.GrainBonds.update>`)."""
+        if self.crushing.breaker is not None and self.crushing.sc.grain_bonds is not None:
+            self.crushing.sc.grain_bonds.update()
+
+    def n_fragments(self) -> int:
+        """Fragments now (:meth:`Crushing.fragment_count <surfindent.scenarios.crushing.Crushing.fragment_count>`;
+        none unsanded)."""
+        return 0 if self.crushing.breaker is None else self.crushing.fragment_count()
 
     def fragments_off_plates(self) -> int:
         """Fragments whose centres lie beyond the bottom plate's edges less one grid sphere (squeezed out of the
@@ -471,6 +485,8 @@ class Shearing(CheckpointedRun):
     # -- records
     def _record(self):
         from yade import O
+        if len(self.rec["iteration"]) % BOND_UPDATE_RECORDS == 0:
+            self._update_bonds()
         f = plate_forces(self.sc.top_ids, dict(steel=self.sc.bottom_ids, sand=self.grain_ids()))
         normal = {k: float(v[1][2]) for k, v in f.items()}     # the top plate's inward normal is +z
         tangential = {k: -float(v[1][0]) for k, v in f.items()}    # > 0: against the slip along +x
@@ -483,7 +499,7 @@ class Shearing(CheckpointedRun):
                       steel_contacts=f["steel"][0], sand_contacts=f["sand"][0],
                       iv_bottom=self.sc.bottom.indentation_volume, iv_top=self.sc.top.indentation_volume,
                       depth_bottom=float(self.sc.bottom.plastic_disp.max()),
-                      depth_top=float(self.sc.top.plastic_disp.max()), n_fragments=len(self.grain_ids()),
+                      depth_top=float(self.sc.top.plastic_disp.max()), n_fragments=self.n_fragments(),
                       n_breaks=self.n_breaks(), dt=O.dt)
         values.update(self._fragment_motion())
         for k, v in values.items():
@@ -507,6 +523,7 @@ class Shearing(CheckpointedRun):
 
     def measures(self) -> "ShearMeasures":
         """The traction and the load shares over the slip."""
+        self._update_bonds()
         r = {k: np.asarray(v, dtype=float) for k, v in self.rec.items()}
         slip = r["slip"]
         sliding = slip > 0
