@@ -547,14 +547,15 @@ def test_the_readme_shows_its_small_preset_examples_as_the_smoke_tests_they_are(
 
 
 @pytest.mark.slow
-def test_the_summary_and_fig14_read_a_run_file(tmp_path):
-    """crushing_figures.py summarize + fig14 on a small run's file: the CSV row holds its
-    numbers (the summary failed on the run files' text group input_units: h5py cannot store
-    numpy text arrays)."""
+def test_the_summary_and_fig14_read_a_run_file(tmp_path, whole_crushing):
+    """crushing_figures.py summarize + fig14 on a small run's file (the script's, the resume test's uninterrupted
+    run): the CSV row holds its numbers (the summary failed on the run files' text group input_units: h5py cannot
+    store numpy text arrays)."""
+    import shutil
     runs = tmp_path / "runs"
     runs.mkdir()
     run = str(runs / "GB_small_H2.5_wet.h5")
-    subprocess.run(_script(run, str(runs / "ckpt")), check=True, capture_output=True)
+    shutil.copy(whole_crushing, run)
     fig = [os.path.join(ROOT, "scripts", "crushing_figures.py")]
     for what in (["summarize", "--runs-dir", str(runs)], ["fig14"]):
         subprocess.run(fig + what + ["--out-dir", str(tmp_path / "report")], check=True, capture_output=True)
