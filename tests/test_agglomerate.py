@@ -17,8 +17,9 @@ from surfindent.scenarios import crushing, crushing_scene
 pytestmark = pytest.mark.yade
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-# a 0.4 mm grain of 80 um spheres (64 spheres, 104 bonds) on the small preset's 1.2 mm plates, 900 MPa over them
-SMALL = dict(preset="small", grain="agglomerate", grain_diameter=0.4e-3, hold_steps=2000, unload_lift=0.05e-3)
+# the small preset's default grain: a 0.4 mm agglomerate of 80 um spheres (64 spheres, 104 bonds) on 1.2 mm plates,
+# 900 MPa over them, lifted 0.05 mm in the unloading test
+SMALL = dict(preset="small", hold_steps=2000)
 
 
 def test_the_pack_holds_the_grains_volume_and_one_seed_gives_one_pack_on_any_thread_count(monkeypatch):
@@ -174,9 +175,8 @@ def test_a_killed_agglomerate_crushing_resumes_with_its_bonds(tmp_path):
 
     def script(name):
         out = str(tmp_path / f"{name}.h5")
-        return out, ["/usr/bin/python3", os.path.join(ROOT, "scripts", "crushing.py"), "--preset", "small", "--grain",
-                     "agglomerate", "--grain-diameter", "0.4", "--hold-steps", "2000", "--unload-lift", "0.05",
-                     "--out", out, "--checkpoint-every", str(CHECKPOINT_EVERY), "--quiet"]
+        return out, ["/usr/bin/python3", os.path.join(ROOT, "scripts", "crushing.py"), "--preset", "small",
+                     "--hold-steps", "2000", "--out", out, "--checkpoint-every", str(CHECKPOINT_EVERY), "--quiet"]
     env = dict(os.environ, YADE_PREFIX=PREFIX, OMP_NUM_THREADS="1")
     out, args = script("whole")
     subprocess.run(args, env=env, check=True, capture_output=True, timeout=900)
@@ -227,7 +227,10 @@ def test_a_sheared_agglomerate_counts_the_grain_bonds_the_shear_breaks(agglomera
 def test_the_small_preset_makes_an_agglomerate_a_small_grain_and_leaves_a_sphere_grain_the_sands():
     """The small preset is a smoke test: an agglomerate of the sand's 1.54 mm is 5,371 spheres (hours), so the small
     preset's agglomerate is a 0.4 mm grain (64 spheres of 80 um, a minute); a sphere grain keeps the sand's size (its
-    three breaks), the full preset the sand's for both, and a given diameter wins."""
+    three breaks), the full preset the sand's for both, and a given diameter wins. The unloading lift is the
+    preset's (the full 0.5 mm would take the 0.4 mm grain's smoke test longer than its crushing) unless given."""
+    assert crushing.CrushingInputs(preset="small").lift == 0.05e-3 and crushing.CrushingInputs().lift == 0.5e-3
+    assert crushing.CrushingInputs(preset="small", unload_lift=0.2e-3).lift == 0.2e-3
     assert crushing.CrushingInputs(preset="small", grain="agglomerate").diameter == 0.4e-3
     assert crushing.CrushingInputs(preset="small", grain="sphere").diameter == 1.54e-3
     assert crushing.CrushingInputs(grain="agglomerate", sand="AT").diameter == 1.25e-3

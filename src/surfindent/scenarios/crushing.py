@@ -236,7 +236,7 @@ class Crushing(CheckpointedRun):
         return self
 
     def unload(self) -> dict:
-        """The unloading test: the top plate lifted by ``unload_lift`` at the approach speed, the scene left to rest
+        """The unloading test: the top plate lifted by its ``lift`` at the approach speed, the scene left to rest
         ``hold_steps`` steps (no breakage, no records), the clusters of fragments joined by intact wet bonds measured;
         then the loaded scene is read back (``O.saveTmp``/``O.loadTmp``).
 
@@ -252,11 +252,11 @@ class Crushing(CheckpointedRun):
         with checkpoint.ctrl_c_deferred():
             O.saveTmp(UNLOAD_SNAPSHOT)
         vtk_output.attach(f"{self.name}_vtk")        # no VTK files of the unloading: the last ones are the loaded scene
-        phase, target = self.state["phase"], self.gap() + self.inputs.unload_lift
+        phase, target = self.state["phase"], self.gap() + self.inputs.lift
         self.state["phase"] = "unload"
         self._set_speed(-self.inputs.approach_speed)
         chunk = self.inputs.steps(self.inputs.check_every)
-        for _ in range(int(2 * self.inputs.unload_lift / (self.inputs.approach_speed * O.dt) / chunk) + 10):
+        for _ in range(int(2 * self.inputs.lift / (self.inputs.approach_speed * O.dt) / chunk) + 10):
             if self.gap() >= target:
                 break
             O.run(chunk, True)

@@ -61,6 +61,9 @@ SAND_CONTACTS = ("plain", "damped")                 # the sand-sand contacts' ph
 # 0.2, free rolling. The inputs that give it, whatever the defaults: CrushingInputs(**EARLIER_MODEL), on the command
 # line earlier_model_options()
 EARLIER_MODEL = dict(grain="sphere", sand_contacts="plain", damping=0.2, rolling_resistance=0.0)
+# the damped sand contacts' rolling resistance eta: the smallest that gives a dry sand's angle of repose, 30-35 deg
+# (docs/validation.md, "The rolling resistance's value, calibrated on the angle of repose") [-]
+ROLLING_RESISTANCE = 0.3
 # the agglomerate's grain bonds: the strength at which a 0.8 mm grain of 80 um spheres (seed 1, dry) peaks at the
 # breakage law's sigma_0 d^2 = 55 N between rigid plates (docs/validation.md, "A grain of bonded spheres") [Pa]
 GRAIN_BOND_STRENGTH = 1.4e9
@@ -85,18 +88,23 @@ class CrushingPreset:
         Side of each plate [m]; None: ``plate_factor`` grain diameters.
     plate_factor : float
         Plate side per grain diameter [-], when ``plate_size`` is None.
+    unload_lift : float
+        The unloading test's lift of the top plate [m] where ``unload_lift`` is not given.
     """
     name: str
     d_limit: float
     agglomerate_diameter: Optional[float] = None
     plate_size: Optional[float] = None
     plate_factor: float = 3.0
+    unload_lift: float = 0.5e-3
 
 
 # full: the paper's 1 cm plates, the sand's grain; small (a smoke test, a minute or two): a sphere grain of the sand's
-# size breaks three times at most (1.54 -> 1.22 -> 0.97 mm), an agglomerate is a 0.4 mm grain (64 spheres of 80 um)
+# size breaks three times at most (1.54 -> 1.22 -> 0.97 mm), an agglomerate is a 0.4 mm grain (64 spheres of 80 um);
+# the small preset's unloading lift, 0.05 mm, clears the loaded cluster's rebound (a few um) in a tenth of the steps
 PRESETS = {"full": CrushingPreset("full", 0.1e-3, plate_size=10e-3),
-           "small": CrushingPreset("small", 1.0e-3, agglomerate_diameter=0.4e-3, plate_factor=3.0)}
+           "small": CrushingPreset("small", 1.0e-3, agglomerate_diameter=0.4e-3, plate_factor=3.0,
+                                   unload_lift=0.05e-3)}
 
 
 def _plates_tag(hardness, inputs):
@@ -147,16 +155,17 @@ class CrushingInputs:
                                 "agglomerate (a dense pack of spheres of --subsphere-diameter joined by bonds of "
                                 "--grain-bond-strength; it breaks by its bonds, no sphere splits)",
                         tag=lambda v, i: "agglo" if v == "agglomerate" else v, label=lambda v: f"{v} grain",
-                        added=True).field("sphere")
+                        added=True, before="sphere").field("agglomerate")
     sand_contacts: str = choice(SAND_CONTACTS, "sand-sand contacts: plain (elastic, free rolling, no viscous "
                                                "damping) or damped (the sand's restitution e_n of Table 2, "
                                                "--rolling-resistance, a shear force that falls with its stiffness)",
                                 tag=lambda v, i: v, label=lambda v: f"{v} sand contacts",
-                                added=True).field("plain")
+                                added=True, before="plain").field("damped")
     rolling_resistance: float = number("-", "rolling resistance eta of the damped sand-sand contacts (moment cap "
                                             "eta R_mean F_n; 0: free rolling)", 0.0, 1.0,
                                        tag=lambda v, i: f"roll{v:g}",
-                                       label=lambda v: f"rolling eta {v:g}", added=True).field(0.0)
+                                       label=lambda v: f"rolling eta {v:g}", added=True,
+                                       before=0.0).field(ROLLING_RESISTANCE)
     subsphere_diameter: float = number("mm", "mean diameter of the agglomerate's spheres (+-20 %), before they are "
                                              "scaled to the grain's volume", 0.005, 10.0,
                                        hint="the diameter is typed in mm (0.08, not 8e-5)",
@@ -195,13 +204,15 @@ class CrushingInputs:
                         "approach speed and the scene rests hold_steps steps; the largest cluster of fragments joined "
                         "by intact bonds is measured; then the loaded scene is put back)", name="no-unload",
                         invert=True, added=True).field(True)
-    unload_lift: float = number("mm", "lift of the top plate in the unloading test", 0.01, 10.0,
-                                hint="the lift is typed in mm (0.5, not 5e-4)", added=True).field(0.5e-3)
+    unload_lift: Optional[float] = number("mm", "lift of the top plate in the unloading test (default: the preset's, "
+                                                "full 0.5 mm, small 0.05 mm)", 0.01, 10.0, optional=True,
+                                          hint="the lift is typed in mm (0.5, not 5e-4)",
+                                          added=True).field(None)
     cohesion: float = number("MPa", "bond strength of wet sand-sand contacts (force: cohesion x smaller radius^2)",
                              0.0, 1e4, hint="the bond strength is typed in MPa").field(1e9)
     damping: float = number("-", "NewtonIntegrator's numerical damping, below 1 (0 needs --sand-contacts damped: "
                                  "plain contacts create energy without it, docs/model.md §6.4)", 0.0, 1.0,
-                            tag=lambda v, i: f"damp{v:g}").field(0.2)
+                            tag=lambda v, i: f"damp{v:g}").field(0.0)
     # GlobalStiffnessTimeStepper's estimate ignores the contacts' viscous damping: at 0.5 the small preset
     # dissipated 1.04 J in an instability, at 0.25 0.0014 J, as at 0.1 (docs/validation.md)
     dt_safety: float = DT_SAFETY.field(0.25, help="of the time stepper", cli=False)
@@ -270,6 +281,12 @@ class CrushingInputs:
             return self.grain_diameter
         preset = PRESETS[self.preset].agglomerate_diameter
         return preset if self.grain == "agglomerate" and preset is not None else GRAIN_DIAMETERS[self.sand]
+
+    @property
+    def lift(self) -> float:
+        """The unloading test's lift of the top plate [m]: ``unload_lift``, or the preset's (full 0.5 mm, small
+        0.05 mm)."""
+        return self.unload_lift if self.unload_lift is not None else PRESETS[self.preset].unload_lift
 
     @property
     def grain_release_speed(self) -> float:
