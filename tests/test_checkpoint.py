@@ -105,3 +105,13 @@ def test_a_dead_writers_temporary_file_goes_with_the_checkpoint_it_was_writing(t
     living.write_bytes(b"being written")
     checkpoint_files.clear(str(folder))
     assert living.exists()
+
+
+def test_a_second_record_of_one_step_replaces_the_first():
+    """The record hook and a run's last record (by its control hook) can fall on one step: the shearing's records then
+    held that step twice (slip not strictly increasing); the later record now replaces the earlier."""
+    from surfindent.dem.run_loop import append_record
+    rec = {"iteration": [], "slip": []}
+    for it, slip in ((50, 1.0), (100, 2.0), (100, 2.5), (150, 3.0)):
+        append_record(rec, dict(iteration=it, slip=slip))
+    assert rec == {"iteration": [50, 100, 150], "slip": [1.0, 2.5, 3.0]}

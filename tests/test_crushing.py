@@ -151,14 +151,14 @@ def test_a_break_in_a_loaded_pack_creates_no_elastic_energy():
 
 def test_the_load_is_the_pressure_over_the_plates_or_over_the_grain():
     """900 MPa over the paper's 1 cm x 1 cm plates: 90 kN; over the GB grain's cross-section
-    pi (1.54 mm)^2 / 4: 1,676 N; the small preset's plates are 3 grain diameters wide; a
+    pi (1.54 mm)^2 / 4: 1,676 N; the small preset's plates are 3 grain diameters wide (AT's sphere grain); a
     plate narrower than the grain is refused."""
     full = crushing.CrushingInputs()
     assert full.load_on == "plates" and full.plate_side == 10e-3
     assert full.target_force == pytest.approx(90e3, rel=1e-12)
     grain = crushing.CrushingInputs(load_on="grain")
     assert grain.target_force == pytest.approx(900e6 * math.pi * 1.54e-3**2 / 4, rel=1e-12)
-    small = crushing.CrushingInputs(preset="small", sand="AT", load_factor=1.2)
+    small = crushing.CrushingInputs(preset="small", sand="AT", grain="sphere", load_factor=1.2)
     assert small.plate_side == pytest.approx(3 * 1.25e-3) and small.target_force == pytest.approx(
         1.2 * 900e6 * (3 * 1.25e-3)**2, rel=1e-12)
     with pytest.raises(ValueError, match="plate_size"):
@@ -376,7 +376,8 @@ def test_a_killed_run_resumes_to_the_same_result(tmp_path, whole_crushing):
     assert cut.returncode == -signal.SIGKILL, cut.stderr
     assert checkpoint_step(ckpt) == 20000
     before = {name: open(os.path.join(ckpt, name), "rb").read() for name in os.listdir(ckpt)}
-    bench_args = [*_script(out, ckpt)[4:8], "--checkpoint", ckpt, "--profile", whole, "--seconds", "1"]
+    run_args = _script(out, ckpt)
+    bench_args = [*run_args[4:run_args.index("--out")], "--checkpoint", ckpt, "--profile", whole, "--seconds", "1"]
     bench = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "scripts", "bench_crushing.py"), *bench_args],
                            capture_output=True, text=True, env=dict(os.environ, YADE_PREFIX=PREFIX))
     assert bench.returncode == 0, bench.stderr
@@ -394,7 +395,7 @@ def test_a_killed_run_resumes_to_the_same_result(tmp_path, whole_crushing):
     assert "resuming from the checkpoint at step" in done.stdout
     from surfindent.cli.outputs import final_state_folder
     finished = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "scripts", "bench_crushing.py"),
-                               *bench_args[:4], "--checkpoint", final_state_folder(out), "--seconds", "1"],
+                               *bench_args[:bench_args.index("--checkpoint")], "--checkpoint", final_state_folder(out), "--seconds", "1"],
                               capture_output=True, text=True, env=dict(os.environ, YADE_PREFIX=PREFIX))
     assert finished.returncode == 2 and "is of a finished run" in finished.stderr.strip().splitlines()[-1], \
         finished.stderr

@@ -93,7 +93,7 @@ def check_series(folder, name, plates, expected_steps):
 
 def check_depth_surface(path, x, y, depth):
     """The .vtp equals the HDF5 grid (x, y, depth: exactly); its triangles are the hexagonal
-    grid's (all alike, about two per sphere: no sliver), every sphere is a vertex, and they
+    grid's (all alike: no sliver; a disk by Euler's formula: no hole), every sphere is a vertex, and they
     cover the plate (its convex hull but for a rim of less than a grid spacing)."""
     points, triangles, d = read_vtp(path)
     np.testing.assert_array_equal(points[:, 0], x)
@@ -103,7 +103,11 @@ def check_depth_surface(path, x, y, depth):
     areas = 0.5 * np.abs((b - a)[:, 0] * (c - a)[:, 1] - (b - a)[:, 1] * (c - a)[:, 0])
     assert areas.min() > 0.9 * np.median(areas) and areas.max() < 1.1 * np.median(areas)
     assert len(np.unique(triangles)) == len(x), "every sphere is a vertex"
-    assert 1.8 * len(x) < len(triangles) < 2 * len(x)
+    edges = np.sort(np.concatenate([triangles[:, [0, 1]], triangles[:, [1, 2]], triangles[:, [2, 0]]]), axis=1)
+    _, uses = np.unique(edges, axis=0, return_counts=True)
+    assert uses.max() == 2, "no edge shared by three triangles"
+    # Euler's formula for a triangulated disk (no hole, no overlap): T = 2 N - B - 2, B its boundary's edges
+    assert len(triangles) == 2 * len(x) - np.sum(uses == 1) - 2
     hull = ConvexHull(points[:, :2])
     spacing = np.sqrt(4 * np.median(areas) / np.sqrt(3))
     assert hull.volume - hull.area * spacing < areas.sum() < hull.volume

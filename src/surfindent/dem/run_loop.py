@@ -55,6 +55,25 @@ def chunk_steps(pace: Optional[float], iteration: int, last_checkpoint: int, eve
     return max(1, min(n, CHUNK_STEPS, to_checkpoint))
 
 
+def append_record(rec: dict, values: dict) -> None:
+    """Add one step's record to the run's records (a list per name): a second record of the same step (``iteration``:
+    the record hook and a run's last record by its control hook fall on one step) replaces the first, so that the
+    records run strictly forward in steps.
+
+    Parameters
+    ----------
+    rec : dict of list
+        The run's records, each a list with one value per record.
+    values : dict
+        This record's values by name, ``iteration`` among them.
+    """
+    if rec["iteration"] and rec["iteration"][-1] == values["iteration"]:
+        for v in rec.values():
+            v.pop()
+    for k, v in values.items():
+        rec[k].append(v)
+
+
 @dataclass(frozen=True)
 class Hook:
     """A callable run from inside YADE's loop by a PyRunner (:func:`surfindent.dem.hooks.runner`)."""

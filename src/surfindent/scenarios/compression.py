@@ -28,7 +28,7 @@ import numpy as np
 
 from ..dem import checkpoint, hooks, vtk_output
 from ..dem.contacts import overlap_ratios, surface_contacts
-from ..dem.run_loop import CheckpointedRun, Hook
+from ..dem.run_loop import CheckpointedRun, Hook, append_record
 from ..io.hdf5 import RunResult
 from ..io.readers import read_sample
 from ..models import granular
@@ -204,8 +204,7 @@ class Compression(CheckpointedRun):
                       indentation_volume=surface.indentation_volume if surface is not None else 0.0,
                       yield_area=surface.yield_area if surface is not None else 0.0, speed=speed, dt=O.dt,
                       inertial_number=speed / h * self.d43 * math.sqrt(self.sand.density / self._pressure(force)))
-        for k, v in values.items():
-            self.rec[k].append(v)
+        append_record(self.rec, values)
 
     def _path_stats(self):
         """Solid fraction and overlap ratios now (:data:`PATH_STATS`)."""

@@ -27,7 +27,7 @@ import numpy as np
 from ..dem import agglomerate, checkpoint, energy, hooks, vtk_output
 from ..dem.grain_breaker import GrainBreaker
 from ..dem.contacts import load_between, sphere_overlap_ratios, touching_pairs
-from ..dem.run_loop import CheckpointedRun, Hook
+from ..dem.run_loop import CheckpointedRun, Hook, append_record
 from ..io.hdf5 import RunResult
 from ..models import clusters, fragment_sizes, granular
 from ..models.inputs import key_of, units_of
@@ -520,8 +520,7 @@ class Crushing(CheckpointedRun):
                       depth_top=float(self.sc.top.plastic_disp.max()), n_fragments=self.fragment_count(),
                       n_breaks=self.breaks(), dt=O.dt, speed=self.state["speed"], wall_time=self.wall_s(),
                       **{f"energy_{k}": v for k, v in self._books().items()})
-        for k, v in values.items():
-            self.rec[k].append(v)
+        append_record(self.rec, values)
 
     def measures(self) -> CrushingMeasures:
         """The paper's measures at the end of the run, and the model's own checks.

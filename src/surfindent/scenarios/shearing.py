@@ -33,7 +33,7 @@ import numpy as np
 from ..dem import agglomerate, checkpoint, hooks
 from ..dem.contacts import normal_stiffness, plate_forces
 from ..dem.engines import find_engine
-from ..dem.run_loop import CheckpointedRun, Hook
+from ..dem.run_loop import CheckpointedRun, Hook, append_record
 from ..errors import UserError
 from ..io import checkpoint_files
 from ..io.hdf5 import RunResult
@@ -502,8 +502,7 @@ class Shearing(CheckpointedRun):
                       depth_top=float(self.sc.top.plastic_disp.max()), n_fragments=self.n_fragments(),
                       n_breaks=self.n_breaks(), dt=O.dt)
         values.update(self._fragment_motion())
-        for k, v in values.items():
-            self.rec[k].append(v)
+        append_record(self.rec, values)
 
     def _fragment_motion(self) -> dict:
         """How the fragments move, over the slip speed: ``fragment_drift`` their mass-weighted mean x velocity
