@@ -8,6 +8,7 @@ exactly; the legacy ``.vtk`` sphere files are written by YADE's VTKExporter with
 (six significant digits), whose rounding is at most 5e-6 of the value: ``rtol=5e-6``.
 """
 import json
+import locale
 import os
 import subprocess
 import xml.etree.ElementTree as ElementTree
@@ -40,12 +41,15 @@ LEGACY_ARRAYS = {"radius", "velocity_m_s", "part", "plastic_depth_m", "yielded",
 
 def read_legacy(path):
     """(points (n, 3), {array name: values}) of a legacy polydata file, read as the README
-    says (a plain vtkPolyDataReader reads only the first scalar and vector array)."""
+    says (a plain vtkPolyDataReader reads only the first scalar and vector array); the process's locale kept."""
     r = vtkPolyDataReader()
     r.SetFileName(str(path))
     r.ReadAllScalarsOn()
     r.ReadAllVectorsOn()
+    kept = locale.setlocale(locale.LC_CTYPE)
     r.Update()
+    # the reader sets the process's locale to "C": a later test's subprocess output (UTF-8) then failed to decode
+    locale.setlocale(locale.LC_CTYPE, kept)
     poly = r.GetOutput()
     pd = poly.GetPointData()
     arrays = {pd.GetArrayName(k): vtk_to_numpy(pd.GetArray(k)) for k in range(pd.GetNumberOfArrays())}
@@ -184,7 +188,8 @@ def test_crushing_files_hold_both_plates_and_the_fragments_through_checkpoints(t
     points, arrays = read_legacy(vtk / f"crush-spheres-{steps:08d}.vtk")
     nb, nt, nf = len(plates["bottom"][0]), len(plates["top"][0]), len(frag["radius"])
     with h5py.File(out, "r") as f:
-        assert nf == f.attrs["fragments"] and len(points) == nb + nt + nf
+        # the grain's spheres; the fragments are the clusters of them its intact bonds hold (an agglomerate's)
+        assert len(np.unique(f["fragments/fragment"][()])) == f.attrs["fragments"] and len(points) == nb + nt + nf
         target = f["inputs"].attrs["target_force"]
     np.testing.assert_array_equal(arrays["part"], [1] * nb + [2] * nt + [0] * nf)
     depth = np.concatenate([plates["bottom"][2], plates["top"][2]])
