@@ -156,12 +156,14 @@ def test_an_agglomerates_fragments_are_the_clusters_of_its_intact_bonds(agglomer
 
 
 @pytest.mark.slow
-def test_a_wet_agglomerate_holds_together_unloaded_and_a_dry_one_less(agglomerate_run):
+def test_a_wet_agglomerate_holds_together_unloaded_and_a_dry_one_less():
     """The unloading test: wet, the fragments' wet bonds keep the greater part of the mass in one bonded cluster (the
-    tests' wet clusters survived unloading; measured 0.95, and 0.79 on the path of a run checkpointed every 100,000
-    steps); dry only the grain bonds left intact join spheres (measured 0.10)."""
-    _, wet, _ = agglomerate_run
-    dry = crushing.Crushing(crushing.CrushingInputs(**dict(SMALL, wet=False))).run().result()
+    tests' wet clusters survived unloading); dry only the grain bonds left intact join spheres. At bonds of 1 GPa r²:
+    at the default 100 MPa, set on a 0.8 mm grain of 656 spheres (0.93-0.98 there), this 0.4 mm grain of 64 keeps only
+    0.28 (docs/validation.md "The wet bonds' strength"): the criterion does not carry down to so small a grain."""
+    strong = dict(SMALL, cohesion=1e9)
+    wet = crushing.Crushing(crushing.CrushingInputs(**strong)).run().result()
+    dry = crushing.Crushing(crushing.CrushingInputs(**dict(strong, wet=False))).run().result()
     assert wet.scalars["cluster_after_unload_share"] > 0.5
     assert dry.scalars["cluster_after_unload_share"] < wet.scalars["cluster_after_unload_share"] - 0.2
 

@@ -17,7 +17,8 @@ from surfindent.models.units import TYPED_UNITS
 from surfindent.samples.presets import PrepInputs
 from surfindent.scenarios.calibration import CalibrationInputs, inputs_dict as calibration_inputs
 from surfindent.scenarios.compression_scene import CompressionInputs
-from surfindent.scenarios.crushing_scene import EARLIER_MODEL, CrushingInputs, inputs_dict, inputs_from_dict
+from surfindent.scenarios.crushing_scene import EARLIER_MODEL, CrushingInputs, earlier_model_options, inputs_dict, \
+    inputs_from_dict
 from surfindent.scenarios.flat_punch import PunchInputs
 from surfindent.scenarios.impact import ImpactInputs
 from surfindent.scenarios.scratch import ScratchInputs
@@ -161,6 +162,15 @@ def test_the_grain_diameter_is_an_input_of_the_crushing_from_its_declaration_alo
     assert label({"inputs": flat}) == "AT, H = 2.5 GPa, wet, d0 1.54 mm"
     with pytest.raises(SystemExit):
         ap.parse_args(["--grain-diameter", "1.54e-3"])      # metres typed where mm is asked
+
+
+def test_the_earlier_models_options_give_the_earlier_model():
+    """The command line of the committed runs' model (the scripts' tests run it) parses to EARLIER_MODEL's inputs, each
+    value in its option's unit (the cohesion typed 1e+09 was read as 1e9 MPa)."""
+    ap = options.parser("test")
+    options.add_inputs(ap, CrushingInputs)
+    typed = options.inputs_from(ap, CrushingInputs, ap.parse_args(earlier_model_options()))
+    assert typed == CrushingInputs(**EARLIER_MODEL) != CrushingInputs()
 
 
 def test_an_input_added_later_is_left_out_of_the_checkpoint_key_at_its_default():

@@ -56,14 +56,18 @@ RELEASE_BUDGETS = ("none", "breaks")                # what pays the rest overlap
 RIGID_HARDNESS = 1e30                               # a surface that never yields [Pa]
 GRAINS = ("sphere", "agglomerate")                  # the grain's representation (docs/model.md §5.5)
 SAND_CONTACTS = ("plain", "damped")                 # the sand-sand contacts' physics (docs/model.md §6.4)
-# The crushing model of the committed runs (the final states in data/states/crushing/), today's defaults until the
-# agglomerate's become them: a sphere grain split by the breakage law, plain sand contacts, NewtonIntegrator's damping
-# 0.2, free rolling. The inputs that give it, whatever the defaults: CrushingInputs(**EARLIER_MODEL), on the command
-# line earlier_model_options()
-EARLIER_MODEL = dict(grain="sphere", sand_contacts="plain", damping=0.2, rolling_resistance=0.0)
+# The crushing model of the committed runs (the final states in data/states/crushing/), the defaults until
+# 2026-12-25: a sphere grain split by the breakage law, plain sand contacts, NewtonIntegrator's damping 0.2, free
+# rolling, wet bonds of 1 GPa r². The inputs that give it, whatever the defaults: CrushingInputs(**EARLIER_MODEL), on
+# the command line earlier_model_options()
+EARLIER_MODEL = dict(grain="sphere", sand_contacts="plain", damping=0.2, rolling_resistance=0.0, cohesion=1e9)
 # the damped sand contacts' rolling resistance eta: the smallest that gives a dry sand's angle of repose, 30-35 deg
 # (docs/validation.md, "The rolling resistance's value, calibrated on the angle of repose") [-]
 ROLLING_RESISTANCE = 0.3
+# the wet bonds' strength: the smallest of 1, 10, 100 and 1,000 MPa at which the wet AT bench grain (0.8 mm, seed 1)
+# unloaded keeps 90 % of its mass in one bonded cluster, the tests' one large cluster (docs/validation.md, "The wet
+# bonds' strength") [Pa]
+WET_BOND_STRENGTH = 1e8
 # the agglomerate's grain bonds: the strength at which a 0.8 mm grain of 80 um spheres (seed 1, dry) peaks at the
 # breakage law's sigma_0 d^2 = 55 N between rigid plates (docs/validation.md, "A grain of bonded spheres") [Pa]
 GRAIN_BOND_STRENGTH = 1.4e9
@@ -209,7 +213,7 @@ class CrushingInputs:
                                           hint="the lift is typed in mm (0.5, not 5e-4)",
                                           added=True).field(None)
     cohesion: float = number("MPa", "bond strength of wet sand-sand contacts (force: cohesion x smaller radius^2)",
-                             0.0, 1e4, hint="the bond strength is typed in MPa").field(1e9)
+                             0.0, 1e4, hint="the bond strength is typed in MPa").field(WET_BOND_STRENGTH)
     damping: float = number("-", "NewtonIntegrator's numerical damping, below 1 (0 needs --sand-contacts damped: "
                                  "plain contacts create energy without it, docs/model.md §6.4)", 0.0, 1.0,
                             tag=lambda v, i: f"damp{v:g}").field(0.0)
@@ -427,9 +431,9 @@ def earlier_model_options() -> list:
     """
     fields = specs(CrushingInputs)
 
-    def typed(v):
-        return f"{v:g}" if isinstance(v, float) else str(v)
-    return [w for k, v in EARLIER_MODEL.items() for w in (f"--{option_name(k, fields[k])}", typed(v))]
+    def typed(k, v):        # in the option's unit (the cohesion is typed in MPa)
+        return f"{v / fields[k].quantity.factor:g}" if isinstance(v, float) else str(v)
+    return [w for k, v in EARLIER_MODEL.items() for w in (f"--{option_name(k, fields[k])}", typed(k, v))]
 
 
 def inputs_dict(inputs: CrushingInputs) -> dict:
