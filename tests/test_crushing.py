@@ -395,7 +395,8 @@ def test_a_killed_run_resumes_to_the_same_result(tmp_path, whole_crushing):
     assert "resuming from the checkpoint at step" in done.stdout
     from surfindent.cli.outputs import final_state_folder
     finished = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "scripts", "bench_crushing.py"),
-                               *bench_args[:bench_args.index("--checkpoint")], "--checkpoint", final_state_folder(out), "--seconds", "1"],
+                               *bench_args[:bench_args.index("--checkpoint")], "--checkpoint", final_state_folder(out),
+                               "--seconds", "1"],
                               capture_output=True, text=True, env=dict(os.environ, YADE_PREFIX=PREFIX))
     assert finished.returncode == 2 and "is of a finished run" in finished.stderr.strip().splitlines()[-1], \
         finished.stderr

@@ -213,7 +213,9 @@ def test_the_servo_holds_the_normal_load_over_the_slip(sheared):
     m = sheared["measures"]
     assert m.normal_load_mean == pytest.approx(sheared["target"], rel=0.02)
     assert m.normal_load_error_max > 0 and m.slip >= 0.3e-3
-    assert 0 < m.sand_steel_normal_share < 1 and m.breaks_during_shear >= 0
+    # the sand carries all of the load where the plates do not touch (the small agglomerate's, at the defaults)
+    assert 0 < m.sand_steel_normal_share <= 1 and (m.sand_steel_normal_share < 1 or not m.plates_touch)
+    assert m.breaks_during_shear >= 0
 
 
 # ---------------------------------------------------------------- restart equivalence
