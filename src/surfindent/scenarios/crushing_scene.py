@@ -65,8 +65,8 @@ EARLIER_MODEL = dict(grain="sphere", sand_contacts="plain", damping=0.2, rolling
 # (docs/validation.md, "The rolling resistance's value, calibrated on the angle of repose") [-]
 ROLLING_RESISTANCE = 0.3
 # the wet bonds' strength: the smallest of 1, 10, 100 and 1,000 MPa at which the wet AT bench grain (0.8 mm, seed 1)
-# unloaded keeps 90 % of its mass in one bonded cluster, the tests' one large cluster (docs/validation.md, "The wet
-# bonds' strength") [Pa]
+# unloaded keeps 90 % of its mass in one bonded cluster, the tests' one large cluster (docs/validation.md, "The
+# defaults, and the wet bonds' strength") [Pa]
 WET_BOND_STRENGTH = 1e8
 # the agglomerate's grain bonds: the strength at which a 0.8 mm grain of 80 um spheres (seed 1, dry) peaks at the
 # breakage law's sigma_0 d^2 = 55 N between rigid plates (docs/validation.md, "A grain of bonded spheres") [Pa]
@@ -105,7 +105,8 @@ class CrushingPreset:
 
 # full: the paper's 1 cm plates, the sand's grain; small (a smoke test, a minute or two): a sphere grain of the sand's
 # size breaks three times at most (1.54 -> 1.22 -> 0.97 mm), an agglomerate is a 0.4 mm grain (64 spheres of 80 um);
-# the small preset's unloading lift, 0.05 mm, clears the loaded cluster's rebound (a few um) in a tenth of the steps
+# the small preset's unloading lift is 0.05 mm, an eighth of its agglomerate (the full 0.5 mm took longer than the
+# crushing)
 PRESETS = {"full": CrushingPreset("full", 0.1e-3, plate_size=10e-3),
            "small": CrushingPreset("small", 1.0e-3, agglomerate_diameter=0.4e-3, plate_factor=3.0,
                                    unload_lift=0.05e-3)}
