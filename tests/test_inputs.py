@@ -178,7 +178,7 @@ def test_an_input_added_later_is_left_out_of_the_checkpoint_key_at_its_default()
     model's inputs (EARLIER_MODEL, whatever the defaults) the crushing's key is the one they were written with, and a
     given diameter is a new key."""
     later = ("grain_diameter", "release_budget", "unload", "unload_lift", "grain", "subsphere_diameter",
-             "grain_bond_strength", "grain_bond_gap", "sand_contacts", "rolling_resistance")
+             "grain_bond_strength", "grain_bond_gap", "sand_contacts", "rolling_resistance", "rolling_contacts")
     earlier = CrushingInputs(**EARLIER_MODEL)
     old = {k: v for k, v in specs.to_flat(earlier).items() if k not in later}
     assert specs.key_of(earlier) == old

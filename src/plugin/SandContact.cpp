@@ -8,11 +8,11 @@
 #include <core/Omega.hpp>
 #include <core/State.hpp>
 #include <lib/high-precision/Constants.hpp>
-#include <pkg/dem/HertzMindlin.hpp>
 
 namespace yade {
 
-YADE_PLUGIN((SandMat)(SandPhys)(DampedSandPhys)(Ip2_SandMat_SandMat_SandPhys)(Ip2_SandMat_SandMat_DampedSandPhys)(Law2_ScGeom_SandPhys_Sand));
+YADE_PLUGIN((SandMat)(SandPhys)(DampedSandPhys)(Ip2_SandMat_SandMat_SandPhys)(Ip2_SandMat_SandMat_DampedSandPhys)(Law2_ScGeom_SandPhys_Sand)(
+        Law2_ScGeom_MindlinPhys_SandSteel));
 
 void Ip2_SandMat_SandMat_SandPhys::go(const shared_ptr<Material>& m1, const shared_ptr<Material>& m2, const shared_ptr<Interaction>& interaction)
 {
@@ -92,6 +92,24 @@ namespace {
 		if (k < kBefore) F *= k / kBefore;
 		return before - (k > 0 ? F.squaredNorm() / (2 * k) : 0);
 	}
+
+	// The rolling moment M of a contact (Ai et al. 2011, type C without its viscous part), one step: M follows its
+	// stiffness from krBefore to kr, grows by -kr times the relative rolling rotation (twisting left free) and is
+	// capped at maxM; the energy lost, at the cap and as kr changes [J].
+	Real rollingStep(Vector3r& M, Real krBefore, Real kr, Real maxM, const ScGeom* geom, const State* s1, const State* s2, Real dt)
+	{
+		Real     lost = followStiffness(M, krBefore, kr);
+		Vector3r rel  = geom->getRelAngVel(s1, s2, dt);
+		rel -= geom->normal.dot(rel) * geom->normal;
+		M -= kr * rel * dt;
+		const Real m2 = M.squaredNorm();
+		if (m2 > maxM * maxM) { // the cap turns the rest of the rotation: maxM times the rotation beyond it
+			const Real m = math::sqrt(m2);
+			if (kr > 0) lost += maxM * (m - maxM) / kr;
+			M *= maxM / m;
+		}
+		return lost;
+	}
 }
 
 void Law2_ScGeom_SandPhys_Sand::dampAndRoll(DampedSandPhys* phys, ScGeom* geom, Interaction* I, Real& Fn, Real knBefore)
@@ -116,19 +134,10 @@ void Law2_ScGeom_SandPhys_Sand::dampAndRoll(DampedSandPhys* phys, ScGeom* geom, 
 	// rolling resistance: an incremental moment, capped at rollingLimit times the elastic normal force
 	if (phys->rollingLimit > 0) {
 		const Real lever2 = phys->rollingLimit * phys->rollingLimit;
-		const Real kr     = phys->rollingFactor * phys->kn * lever2;
 		Vector3r&  M      = geom->rotate(phys->momentBend);
-		Real       lost   = followStiffness(M, phys->rollingFactor * knBefore * lever2, kr);
-		Vector3r   rel    = geom->getRelAngVel(s1, s2, scene->dt);
-		rel -= geom->normal.dot(rel) * geom->normal;
-		M -= kr * rel * scene->dt;
-		const Real maxM = phys->rollingLimit * math::max(Real(0), phys->normalForce.dot(geom->normal));
-		const Real m2   = M.squaredNorm();
-		if (m2 > maxM * maxM) { // the cap turns the rest of the rotation: maxM times the rotation beyond it
-			const Real m = math::sqrt(m2);
-			if (kr > 0) lost += maxM * (m - maxM) / kr;
-			M *= maxM / m;
-		}
+		const Real maxM   = phys->rollingLimit * math::max(Real(0), phys->normalForce.dot(geom->normal));
+		const Real lost
+		        = rollingStep(M, phys->rollingFactor * knBefore * lever2, phys->rollingFactor * phys->kn * lever2, maxM, geom, s1, s2, scene->dt);
 		if (track && lost != 0) scene->energy->add(lost, "sand_rolling", rollingIx, false);
 		scene->forces.addTorque(I->getId1(), -M);
 		scene->forces.addTorque(I->getId2(), M);
@@ -211,10 +220,43 @@ bool Law2_ScGeom_SandPhys_Sand::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip,
 	return true;
 }
 
+bool Law2_ScGeom_MindlinPhys_SandSteel::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	if (!mindlin) throw std::runtime_error("Law2_ScGeom_MindlinPhys_SandSteel: mindlin is not set");
+	if (!(rollingResistance >= 0)) throw std::invalid_argument("Law2_ScGeom_MindlinPhys_SandSteel: rollingResistance must be >= 0");
+	MindlinPhys* phys     = static_cast<MindlinPhys*>(ip.get());
+	const Real   krBefore = phys->kr;
+	mindlin->scene        = scene; // the dispatcher sets only its own functors' scene
+	const bool track      = scene->trackEnergy;
+	if (!mindlin->go(ig, ip, I)) { // the contact ends: its moment's elastic energy goes with it
+		if (track && krBefore > 0 && phys->momentBend != Vector3r::Zero())
+			scene->energy->add(phys->momentBend.squaredNorm() / (2 * krBefore), "sand_steel_rolling", rollingIx, false);
+		return false;
+	}
+	const Body* b1 = Body::byId(I->getId1(), scene).get();
+	const Body* b2 = Body::byId(I->getId2(), scene).get();
+	if (b1->isDynamic() == b2->isDynamic()) return true; // steel-steel (or two grains): no moment
+	ScGeom*    geom  = static_cast<ScGeom*>(ig.get());
+	const Real R     = b1->isDynamic() ? geom->refR1 : geom->refR2;
+	const Real lever = rollingResistance * R;
+	const Real kr    = rollingStiffnessFactor * phys->kn * lever * lever;
+	const Real u     = math::max(Real(0), geom->penetrationDepth);
+	Vector3r&  M     = geom->rotate(phys->momentBend);
+	const Real lost  = rollingStep(M, krBefore, kr, lever * phys->kno * u * math::sqrt(u), geom, b1->state.get(), b2->state.get(), scene->dt);
+	phys->kr         = kr;
+	if (track && lost != 0) scene->energy->add(lost, "sand_steel_rolling", rollingIx, false);
+	if (M != Vector3r::Zero()) {
+		scene->forces.addTorque(I->getId1(), -M);
+		scene->forces.addTorque(I->getId2(), M);
+	}
+	return true;
+}
+
 py::dict Law2_ScGeom_SandPhys_Sand::elasticEnergies() const
 {
 	const shared_ptr<Scene> sc = Omega::instance().getScene();
-	Real sandNormal = 0, sandShear = 0, sandBond = 0, sandRolling = 0, mixedNormal = 0, mixedShear = 0, steelNormal = 0, steelShear = 0;
+	Real sandNormal = 0, sandShear = 0, sandBond = 0, sandRolling = 0, mixedNormal = 0, mixedShear = 0, mixedRolling = 0, steelNormal = 0,
+	     steelShear = 0;
 	for (const auto& I : *sc->interactions) {
 		if (!I->isReal()) continue;
 		const ScGeom* geom = dynamic_cast<const ScGeom*>(I->geom.get());
@@ -235,6 +277,7 @@ py::dict Law2_ScGeom_SandPhys_Sand::elasticEnergies() const
 			const bool sand   = Body::byId(I->getId1(), sc)->isDynamic() || Body::byId(I->getId2(), sc)->isDynamic();
 			(sand ? mixedNormal : steelNormal) += normal;
 			(sand ? mixedShear : steelShear) += shear;
+			if (sand && m->kr > 0) mixedRolling += m->momentBend.squaredNorm() / (2 * m->kr);
 		}
 	}
 	py::dict out;
@@ -244,6 +287,7 @@ py::dict Law2_ScGeom_SandPhys_Sand::elasticEnergies() const
 	out["sand_rolling_moment"] = sandRolling;
 	out["sand_steel_normal"] = mixedNormal;
 	out["sand_steel_shear"]  = mixedShear;
+	out["sand_steel_rolling_moment"] = mixedRolling;
 	out["steel_normal"]      = steelNormal;
 	out["steel_shear"]       = steelShear;
 	return out;

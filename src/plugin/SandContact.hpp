@@ -6,6 +6,7 @@
 #include <core/Dispatching.hpp>
 #include <pkg/common/ElastMat.hpp>
 #include <pkg/dem/FrictPhys.hpp>
+#include <pkg/dem/HertzMindlin.hpp>
 #include <pkg/dem/ScGeom.hpp>
 
 namespace yade {
@@ -96,10 +97,27 @@ public:
 		((Real,releaseSpeed,0,,"Speed at which every contact's :yref:`restOverlap<SandPhys.restOverlap>` shrinks [m/s], >= 0: two overlapping fragments free to move part at about this speed (at most twice it, undamped), and pressed ones push their neighbours with a force that grows at k*releaseSpeed per second. 0: rest overlaps stay until the contact opens."))
 		, /*ctor*/
 		, /*py*/
-		.def("elasticEnergies",&Law2_ScGeom_SandPhys_Sand::elasticEnergies,"The elastic energy stored now in the contacts of the current scene [J], as a dict: ``sand_normal``, ``sand_shear``, ``sand_bond``, ``sand_rolling_moment`` (:yref:`SandPhys`: the normal spring at the elastic overlap, |Fs|²/(2 ks), a bond in tension knLinear d²/2, a :yref:`DampedSandPhys`' rolling moment |M|²/(2 kr)), ``sand_steel_normal``, ``sand_steel_shear`` (:yref:`MindlinPhys` with a dynamic body: 2/5 kno u^2.5, |shearElastic|²/(2 ks)) and ``steel_normal``, ``steel_shear`` (MindlinPhys between bodies that are not dynamic, e.g. the plates' spheres).")
+		.def("elasticEnergies",&Law2_ScGeom_SandPhys_Sand::elasticEnergies,"The elastic energy stored now in the contacts of the current scene [J], as a dict: ``sand_normal``, ``sand_shear``, ``sand_bond``, ``sand_rolling_moment`` (:yref:`SandPhys`: the normal spring at the elastic overlap, |Fs|²/(2 ks), a bond in tension knLinear d²/2, a :yref:`DampedSandPhys`' rolling moment |M|²/(2 kr)), ``sand_steel_normal``, ``sand_steel_shear``, ``sand_steel_rolling_moment`` (:yref:`MindlinPhys` with a dynamic body: 2/5 kno u^2.5, |shearElastic|²/(2 ks), |momentBend|²/(2 kr) where kr > 0) and ``steel_normal``, ``steel_shear`` (MindlinPhys between bodies that are not dynamic, e.g. the plates' spheres).")
 	);
 };
 REGISTER_SERIALIZABLE(Law2_ScGeom_SandPhys_Sand);
+
+class Law2_ScGeom_MindlinPhys_SandSteel : public LawFunctor {
+private:
+	int rollingIx = -1; // index of ``sand_steel_rolling`` in scene->energy (found at the first add; not saved)
+
+public:
+	bool go(shared_ptr<IGeom>& geom, shared_ptr<IPhys>& phys, Interaction* interaction) override;
+	FUNCTOR2D(ScGeom, MindlinPhys);
+	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_MindlinPhys_SandSteel,LawFunctor,"Hertz-Mindlin contacts (:yref:`MindlinPhys`) of a crushing, with the rolling resistance of the damped sand contacts on the sand-steel ones.\n\n"
+		"The forces are those of :yref:`mindlin<Law2_ScGeom_MindlinPhys_SandSteel.mindlin>` (a :yref:`Law2_ScGeom_MindlinPhys_Mindlin` without :yref:`includeMoment<Law2_ScGeom_MindlinPhys_Mindlin.includeMoment>`, which keeps its own energy sums). A contact with one dynamic body (a sand sphere of radius R on a steel sphere) then gets the rolling moment of :yref:`DampedSandPhys`: incremental in :yref:`momentBend<MindlinPhys.momentBend>`, growing by -kr times the relative rolling rotation (twisting left free), kr = rollingStiffnessFactor kn (eta R)² (kn Hertz's tangent normal stiffness, stored in :yref:`kr<RotStiffFrictPhys.kr>`), capped at eta R times the elastic normal force kno u^1.5, applied as -momentBend on body 1 and +momentBend on body 2 (Ai et al. 2011, type C without its viscous part). The lever is the sand sphere's radius, not the two radii's mean: against a much larger steel sphere (a flat plate in the limit) the rolling fragment's own size sets it, and for two equal sand spheres the two agree. Contacts between two bodies that are not dynamic (steel-steel) or two dynamic ones carry no moment.\n\n"
+		"With :yref:`O.trackEnergy<Omega.trackEnergy>` it adds ``sand_steel_rolling`` to :yref:`O.energy<Omega.energy>` [J]: the moment's work at its cap, its elastic energy lost as kr changes (as ``sand_rolling`` of :yref:`Law2_ScGeom_SandPhys_Sand`), and the moment's elastic energy |M|²/(2 kr) when the contact ends. :yref:`Law2_ScGeom_SandPhys_Sand.elasticEnergies` counts the moment's elastic energy now as ``sand_steel_rolling_moment``.",
+		((shared_ptr<LawFunctor>,mindlin,,,"The :yref:`Law2_ScGeom_MindlinPhys_Mindlin` that gives the forces (and books their energy)."))
+		((Real,rollingResistance,0,,"Rolling resistance coefficient eta [-] of the sand-steel contacts (the moment's cap over the sand sphere's radius times the normal force), >= 0; 0: free rolling, the moment of a rolling contact set back to zero."))
+		((Real,rollingStiffnessFactor,2.25,,"Rolling stiffness kr over kn (eta R)² [-] (Ai et al. 2011: 2.25)."))
+	);
+};
+REGISTER_SERIALIZABLE(Law2_ScGeom_MindlinPhys_SandSteel);
 // clang-format on
 
 } // namespace yade

@@ -5,16 +5,18 @@ plates on their contact partners). It goes into
 
 - ``plastic``: the plates' plastic work (:attr:`Surface.plastic_work`, load x plastic displacement);
 - ``elastic``: the elastic energy stored now in every contact (the sand law's
-  ``elasticEnergies``: sand-sand normal, shear and bonds, sand-steel and steel-steel
-  Hertz-Mindlin normal and shear);
+  ``elasticEnergies``: sand-sand normal, shear, bonds and rolling moments, sand-steel and steel-steel
+  Hertz-Mindlin normal and shear, sand-steel rolling moments);
 - ``kinetic``: of the sand (YADE's ``utils.kineticEnergy``, dynamic bodies only);
 - ``damping_numerical``: NewtonIntegrator's damping (``nonviscDamp``), ``damping_viscous``: the
   Hertz-Mindlin contacts' viscous damping (``normDampDissip`` + ``shearDampDissip``) and the damped
   sand contacts' (``sand_viscous``);
-- ``rolling``: the damped sand contacts' rolling moments, lost at their cap and as their stiffness
-  changes (``sand_rolling``); ``stiffness_fall``: their shear elastic energy lost as the shear
-  stiffness changes at a held force (``sand_shear_stiffness``; the plain SandPhys keeps its force,
-  and gives back more than it stored where the stiffness fell);
+- ``rolling``: the rolling moments of the damped sand contacts (``sand_rolling``) and of the
+  sand-steel contacts (``sand_steel_rolling``, the plugin's Law2_ScGeom_MindlinPhys_SandSteel), lost
+  at their cap, as their stiffness changes and (sand-steel) when a contact ends; ``stiffness_fall``:
+  the damped sand contacts' shear elastic energy lost as the shear stiffness changes at a held force
+  (``sand_shear_stiffness``; the plain SandPhys keeps its force, and gives back more than it stored
+  where the stiffness fell);
 - ``friction``: sliding in sand contacts (``sand_friction``) and Hertz-Mindlin ones
   (``frictionDissipation``);
 - ``breaks``: removed at the breaks (the parents' contacts' elastic energy less the new steel
@@ -38,8 +40,10 @@ from typing import Optional
 # cumulative terms in O.energy, by the names the plugin and NewtonIntegrator give them
 TRACKED = {"plate_work": "plate_work", "nonviscDamp": "damping_numerical", "sand_friction": "sand_friction",
            "sand_release": "release", "sand_bond_break": "bond_breaks", "sand_contact_end": "contact_ends",
-           "sand_viscous": "damping_viscous", "sand_rolling": "rolling", "sand_shear_stiffness": "stiffness_fall"}
+           "sand_viscous": "damping_viscous", "sand_rolling": "rolling", "sand_steel_rolling": "rolling",
+           "sand_shear_stiffness": "stiffness_fall"}
 MINDLIN = ("frictionDissipation", "normDampDissip", "shearDampDissip")     # the Hertz-Mindlin law's own sums
+STEEL_LAWS = ("Law2_ScGeom_MindlinPhys_Mindlin", "Law2_ScGeom_MindlinPhys_SandSteel")  # the contacts with steel
 TERMS = ("work_in", "plastic", "elastic", "kinetic", "damping_numerical", "damping_viscous", "friction", "breaks",
          "bond_breaks", "contact_ends", "rolling", "stiffness_fall", "release", "residual")
 
@@ -50,13 +54,14 @@ def laws() -> tuple:
     Returns
     -------
     tuple
-        ``(Law2_ScGeom_SandPhys_Sand, Law2_ScGeom_MindlinPhys_Mindlin)``.
+        ``(Law2_ScGeom_SandPhys_Sand, Law2_ScGeom_MindlinPhys_Mindlin)``; the latter inside the sand-steel
+        rolling law (``Law2_ScGeom_MindlinPhys_SandSteel.mindlin``) where the scene has one.
     """
     from yade import O
     loop = next(e for e in O.engines if getattr(e, "label", "") == "contacts")
     sand = next(f for f in loop.lawDispatcher.functors if type(f).__name__ == "Law2_ScGeom_SandPhys_Sand")
-    mindlin = next(f for f in loop.lawDispatcher.functors if type(f).__name__ == "Law2_ScGeom_MindlinPhys_Mindlin")
-    return sand, mindlin
+    steel = next(f for f in loop.lawDispatcher.functors if type(f).__name__ in STEEL_LAWS)
+    return sand, getattr(steel, "mindlin", steel)
 
 
 def _raw() -> dict:
@@ -127,7 +132,8 @@ class EnergyLedger:
                    kinetic=float(utils.kineticEnergy()), damping_numerical=t["nonviscDamp"],
                    damping_viscous=t["normDampDissip"] + t["shearDampDissip"] + t["sand_viscous"],
                    friction=t["sand_friction"] + t["frictionDissipation"], breaks=breaks,
-                   bond_breaks=t["sand_bond_break"], contact_ends=t["sand_contact_end"], rolling=t["sand_rolling"],
+                   bond_breaks=t["sand_bond_break"], contact_ends=t["sand_contact_end"],
+                   rolling=t["sand_rolling"] + t["sand_steel_rolling"],
                    stiffness_fall=t["sand_shear_stiffness"], release=t["sand_release"])
         if release_paid:
             out["breaks"] = breaks - out["release"]

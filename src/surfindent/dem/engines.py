@@ -67,7 +67,7 @@ def sand_engines(surface_engines: Sequence["yade.wrapper.Engine"] = (), restitut
                  time_stepper: "yade.wrapper.Engine" = None,
                  extra_after_newton: Sequence["yade.wrapper.Engine"] = (), steel_id: int = None,
                  steel_friction: float = None, sand_contacts: str = "plain",
-                 rolling_resistance: float = 0.0) -> list:
+                 rolling_resistance: float = 0.0, steel_rolling: bool = False) -> list:
     """Engine list of a scene whose grains are SandMat (crushing), in the order of :func:`engines`:
     sand-sand contacts by the plugin's sand law, everything with steel (sand-steel, steel-steel) by
     Hertz-Mindlin with the normal restitution e_n = ``restitution`` (None: elastic) and no tangential
@@ -85,12 +85,16 @@ def sand_engines(surface_engines: Sequence["yade.wrapper.Engine"] = (), restitut
     smaller of the two materials', the steel's own); every other pair takes the smaller of its two.
     ``sand_contacts``: "plain", the sand law's SandPhys (no viscous damping, no rolling resistance); "damped",
     its DampedSandPhys: the sand-sand contacts get ``restitution`` too (None: elastic), a rolling resistance
-    ``rolling_resistance`` (eta, 0: free rolling) and a shear force that falls with its stiffness."""
+    ``rolling_resistance`` (eta, 0: free rolling) and a shear force that falls with its stiffness.
+    ``steel_rolling``: the sand-steel contacts resist rolling too, with the same eta (the plugin's
+    Law2_ScGeom_MindlinPhys_SandSteel around the Hertz-Mindlin law; lever eta times the fragment's radius);
+    False: YADE's Hertz-Mindlin law alone, free rolling on the plates."""
     from yade.wrapper import (ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, Bo1_Wall_Aabb,
                               InteractionLoop, Ig2_Sphere_Sphere_ScGeom, Ig2_Wall_Sphere_ScGeom,
                               Ip2_FrictMat_FrictMat_MindlinPhys, Ip2_SandMat_SandMat_SandPhys,
                               Ip2_SandMat_SandMat_DampedSandPhys,
-                              Law2_ScGeom_MindlinPhys_Mindlin, Law2_ScGeom_SandPhys_Sand, NewtonIntegrator)
+                              Law2_ScGeom_MindlinPhys_Mindlin, Law2_ScGeom_MindlinPhys_SandSteel,
+                              Law2_ScGeom_SandPhys_Sand, NewtonIntegrator)
     from yade.wrapper import MatchMaker
     if restitution is None:
         mindlin = Ip2_FrictMat_FrictMat_MindlinPhys()
@@ -110,6 +114,11 @@ def sand_engines(surface_engines: Sequence["yade.wrapper.Engine"] = (), restitut
     else:
         raise ValueError(f"sand_engines: sand_contacts must be 'plain' or 'damped' (rolling resistance needs "
                          f"'damped'), got {sand_contacts!r} with rolling_resistance {rolling_resistance:g}")
+    steel_law = Law2_ScGeom_MindlinPhys_Mindlin(calcEnergy=True)
+    if steel_rolling:
+        if sand_contacts != "damped":
+            raise ValueError("sand_engines: steel_rolling needs sand_contacts 'damped'")
+        steel_law = Law2_ScGeom_MindlinPhys_SandSteel(mindlin=steel_law, rollingResistance=rolling_resistance)
     return [
         ForceResetter(),
         InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Wall_Aabb()], avoidSelfInteractionMask=masks.NO_SELF,
@@ -117,7 +126,7 @@ def sand_engines(surface_engines: Sequence["yade.wrapper.Engine"] = (), restitut
         InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom(hertzian=True)],
                         [sand, mindlin],
                         [Law2_ScGeom_SandPhys_Sand(hertz=hertz, releaseSpeed=release_speed),
-                         Law2_ScGeom_MindlinPhys_Mindlin(calcEnergy=True)],
+                         steel_law],
                         label="contacts"),
         *([time_stepper] if time_stepper is not None else []),
         *surface_engines,

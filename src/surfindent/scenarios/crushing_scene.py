@@ -56,11 +56,13 @@ RELEASE_BUDGETS = ("none", "breaks")                # what pays the rest overlap
 RIGID_HARDNESS = 1e30                               # a surface that never yields [Pa]
 GRAINS = ("sphere", "agglomerate")                  # the grain's representation (docs/model.md §5.5)
 SAND_CONTACTS = ("plain", "damped")                 # the sand-sand contacts' physics (docs/model.md §6.4)
+ROLLING_CONTACTS = ("sand", "all")                  # the contacts that resist rolling (docs/model.md §6.4)
 # The crushing model of the committed runs (the final states in data/states/crushing/), the defaults until
 # 2026-12-25: a sphere grain split by the breakage law, plain sand contacts, NewtonIntegrator's damping 0.2, free
 # rolling, wet bonds of 1 GPa r². The inputs that give it, whatever the defaults: CrushingInputs(**EARLIER_MODEL), on
 # the command line earlier_model_options()
-EARLIER_MODEL = dict(grain="sphere", sand_contacts="plain", damping=0.2, rolling_resistance=0.0, cohesion=1e9)
+EARLIER_MODEL = dict(grain="sphere", sand_contacts="plain", damping=0.2, rolling_resistance=0.0,
+                     rolling_contacts="sand", cohesion=1e9)
 # the damped sand contacts' rolling resistance eta: the smallest that gives a dry sand's angle of repose, 30-35 deg
 # (docs/validation.md, "The rolling resistance's value, calibrated on the angle of repose") [-]
 ROLLING_RESISTANCE = 0.3
@@ -167,10 +169,17 @@ class CrushingInputs:
                                 tag=lambda v, i: v, label=lambda v: f"{v} sand contacts",
                                 added=True, before="plain").field("damped")
     rolling_resistance: float = number("-", "rolling resistance eta of the damped sand-sand contacts (moment cap "
-                                            "eta R_mean F_n; 0: free rolling)", 0.0, 1.0,
+                                            "eta R_mean F_n) and, with --rolling-contacts all, of the sand-steel "
+                                            "ones (eta R F_n); 0: free rolling", 0.0, 1.0,
                                        tag=lambda v, i: f"roll{v:g}",
                                        label=lambda v: f"rolling eta {v:g}", added=True,
                                        before=0.0).field(ROLLING_RESISTANCE)
+    rolling_contacts: str = choice(ROLLING_CONTACTS, "the contacts that resist rolling with --rolling-resistance: "
+                                                     "sand (sand-sand only; fragments roll freely on the plates) or "
+                                                     "all (sand-sand and sand-steel, lever eta R of the fragment)",
+                                   tag=lambda v, i: "rollsand" if v == "sand" and i.rolling_resistance else "",
+                                   label=lambda v: f"rolling in {v} contacts", added=True,
+                                   before="sand").field("all")
     subsphere_diameter: float = number("mm", "mean diameter of the agglomerate's spheres (+-20 %), before they are "
                                              "scaled to the grain's volume", 0.005, 10.0,
                                        hint="the diameter is typed in mm (0.08, not 8e-5)",
@@ -415,7 +424,8 @@ def build(inputs: CrushingInputs, with_grain: bool = True) -> CrushingScene:
                              hertz=inputs.sand_law == "hertz", release_speed=inputs.grain_release_speed,
                              verlet_dist=VERLET_FRACTION * inputs.breakage_law().d_limit,
                              time_stepper=time_stepper(inputs.dt_safety, dt_max),
-                             sand_contacts=inputs.sand_contacts, rolling_resistance=inputs.rolling_resistance)
+                             sand_contacts=inputs.sand_contacts, rolling_resistance=inputs.rolling_resistance,
+                             steel_rolling=inputs.rolling_contacts == "all" and inputs.rolling_resistance > 0)
     O.dt = inputs.dt_safety * dt_max
     bonds = None
     if pack is not None:

@@ -11,7 +11,10 @@ Before the slip, the contact friction is set: steel-steel contacts get ``mu_stee
 contacts ``mu_sand_steel`` (existing contacts, and new ones through a :yref:`MatchMaker` of the
 Hertz-Mindlin functor); sand-sand contacts keep the sand's. With ``rolling_resistance`` eta > 0 the
 sand-steel contacts also resist rolling (:meth:`Shearing._set_rolling`: YADE's moment law of
-Hertz-Mindlin); by default they do not, as in the paper, whose Hertz-Mindlin contacts carry no moment.
+Hertz-Mindlin), on a crushed state whose sand-steel contacts roll freely (by default they do, as in the
+paper, whose Hertz-Mindlin contacts carry no moment). A state crushed with ``--rolling-contacts all`` (the
+crushing's default since 2026-12-25) keeps its contacts' rolling resistance, sand-sand and sand-steel, through
+the shearing.
 Both plates take the flow rule ``rule`` (``original``: Capozza & Hanley's, with lateral flow, so a plate
 can plough; ``adapted``: the paper's, normal flow only). Fragments still above the breakage limit break
 as in the crushing.
@@ -444,6 +447,12 @@ class Shearing(CheckpointedRun):
         if eta == 0:
             return
         from yade import O
+        steel_law = find_engine("contacts").lawDispatcher.functors
+        carried = [f.rollingResistance for f in steel_law if type(f).__name__ == "Law2_ScGeom_MindlinPhys_SandSteel"]
+        if carried:
+            raise ValueError(f"shear: the crushed state's sand-steel contacts already resist rolling (eta "
+                             f"{carried[0]:g}, its crushing's --rolling-resistance); --rolling-resistance applies to "
+                             f"states whose fragments roll freely on the plates")
         steel_ids = set(self.sc.bottom_ids) | set(self.sc.top_ids)
         pairs = [i for i in O.interactions if i.isReal and type(i.phys).__name__ == "MindlinPhys"
                  and (i.id1 in steel_ids) != (i.id2 in steel_ids)]
