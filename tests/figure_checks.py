@@ -11,8 +11,17 @@ def keep_figures(monkeypatch):
 
 
 def title(fig) -> str:
-    """A figure's title (its suptitle, else the first axes' title)."""
-    return fig._suptitle.get_text() if fig._suptitle is not None else fig.axes[0].get_title()
+    """A figure's title (its suptitle, else the first axes' title), its lines joined by spaces."""
+    text = fig._suptitle.get_text() if fig._suptitle is not None else fig.axes[0].get_title()
+    return " ".join(text.split("\n"))
+
+
+def assert_title_inside(fig):
+    """A figure's title lies whole inside the figure (a long one was cut off at both ends)."""
+    fig.tight_layout()
+    box = fig._suptitle.get_window_extent(FigureCanvasAgg(fig).get_renderer())
+    assert box.x0 >= -0.5 and box.x1 <= fig.bbox.width + 0.5 and box.y1 <= fig.bbox.height + 0.5, \
+        f"title {box} outside the figure {fig.bbox}"
 
 
 def assert_legends_clear(fig):

@@ -499,7 +499,7 @@ def test_a_small_preset_crushing_says_it_is_a_smoke_test_when_printed_and_in_fig
     """The small crushing (4 fragments, 620 um indents) indents deeper on harder plates, and its output looked like a
     result: its printed summary and Fig. 14's title now say it is a smoke test (issue 44 item 4); a full run's do
     not."""
-    from figure_checks import keep_figures, title
+    from figure_checks import assert_title_inside, keep_figures, title
     from surfindent.cli import crushing as command
     from surfindent.io.hdf5 import RunResult
     from surfindent.reports.crushing_figures import fig14
@@ -518,6 +518,13 @@ def test_a_small_preset_crushing_says_it_is_a_smoke_test_when_printed_and_in_fig
                     iv_bottom=t, overlap=dict(ratio=np.array([0.01, 0.02])),
                     fragments=dict(position=np.zeros((1, 3)), radius=np.array([5e-4])))], "unused.png")
         assert title(drawn[-1]).endswith("(small preset: a smoke test, not a physical result)") == (preset == "small")
+        assert_title_inside(drawn[-1])
+    # an agglomerate's panel from above draws its spheres; its title counted them as fragments
+    agglomerate = dict(position=np.zeros((3, 3)), radius=np.full(3, 4e-5), fragment=np.array([0, 0, 1]))
+    fig14([dict(inputs=inputs, scalars=dict(scalars, fragments=2), bottom=plate, top=plate, gap=t, time=t, n_breaks=t,
+                load_top=t, iv_bottom=t, overlap=dict(ratio=np.array([0.01, 0.02])), fragments=agglomerate)],
+          "unused.png")
+    assert drawn[-1].axes[1].get_title().startswith("3 spheres of 2 fragments from above")
 
 
 def test_the_crushing_summary_takes_any_folder_and_names_the_files_it_leaves_out(tmp_path, capsys):

@@ -476,7 +476,7 @@ def test_the_shear_figures_tell_twelve_runs_apart_and_mark_the_averaging_window(
     colours, each run's steady traction drawn over its shaded window, the legend under the axes inside the figure,
     one line style per pair of frictions, and the small preset's smoke-test note in the titles."""
     from matplotlib.colors import to_rgba
-    from figure_checks import assert_legends_clear, keep_figures, title
+    from figure_checks import assert_legends_clear, assert_title_inside, keep_figures, title
     from surfindent.reports.shear_figures import share_figure, traction_figure
     drawn = keep_figures(monkeypatch)
     runs = [_shear_run(k, rule="adapted" if k % 2 else "original", mu_sand_steel=(0.2, 0.4, 0.6)[k % 3],
@@ -502,6 +502,9 @@ def test_the_shear_figures_tell_twelve_runs_apart_and_mark_the_averaging_window(
     assert "smoke test" in title(drawn[-1])
     traction_figure([_shear_run(0, preset="full")], "unused.png")
     assert "smoke test" not in title(drawn[-1])
+    traction_figure([_shear_run(0)], "unused.png")      # one run: everything in the title (it was cut at both ends)
+    assert title(drawn[-1]).endswith("(small preset: a smoke test, not a physical result)")
+    assert_title_inside(drawn[-1])
 
 
 def test_a_shearing_of_the_small_preset_prints_that_it_is_a_smoke_test():

@@ -3,7 +3,7 @@ of the 0.8 mm bench (an agglomerate grain of 0.8 mm on 3 mm plates of H 2.5 GPa,
 with the unloading test (lift 0.1 mm), or of the small preset; writes the run file and prints its measures as one
 JSON line.
 
-Usage (Debian's python3; one run takes 11-16 min on one core)::
+Usage (Debian's python3; one bench run took 11-18 min on one core)::
 
     OMP_NUM_THREADS=1 /usr/bin/python3 tools/wet_bond_probe.py SAND wet|dry SEED COHESION_MPa OUT.h5 [bench|small]
 """

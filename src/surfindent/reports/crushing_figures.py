@@ -127,8 +127,9 @@ def _cluster(fig, ax, run):
     ax.set_xlabel("x [mm]")
     ax.set_ylabel("y [mm]")
     s = run["scalars"]
-    ax.set_title(f"{s['fragments']} fragments from above\ncluster {s['cluster_length'] * 1e3:.2f} mm long",
-                 fontsize="medium")
+    # an agglomerate's fragments are clusters of its spheres: the panel draws the spheres
+    drawn = f"{len(rad)} spheres of {s['fragments']} fragments" if "fragment" in f else f"{s['fragments']} fragments"
+    ax.set_title(f"{drawn} from above\ncluster {s['cluster_length'] * 1e3:.2f} mm long", fontsize="medium")
 
 
 def _plate(fig, ax, run, name, vmax):
@@ -188,8 +189,8 @@ def fig14(runs: list, png_path: str) -> None:
     # one legend under the row: in each panel it covered the curves
     handles, labels = axes[-1][1].get_legend_handles_labels()
     fig.legend(handles, labels, loc="lower center", ncol=min(len(runs), 4), fontsize="medium")
-    fig.suptitle("Fig. 14: a sand grain crushed between two steel plates"
-                 + smoke.title_suffix(inputs_from_dict(r["inputs"]).preset for r in runs))
+    style.suptitle(fig, "Fig. 14: a sand grain crushed between two steel plates"
+                   + smoke.title_suffix(inputs_from_dict(r["inputs"]).preset for r in runs))
     fig.tight_layout(rect=(0, 0.5 / height, 1, 1))  # 0.5 inch for the legend
     style.save(fig, png_path, layout=False)
 

@@ -49,7 +49,7 @@ def _finish(fig, runs: list, title: str, handles: list, extra: list = ()) -> Non
     per run (``handles``) with what tells it apart, then ``extra`` (handles with their own labels)."""
     common, labels = style.split_common([label_parts(r) for r in runs])
     presets = [inputs_from_flat(r["inputs"]).crushing.preset for r in runs]
-    fig.suptitle(title + (f": {', '.join(common)}" if common else "") + smoke.title_suffix(presets))
+    style.suptitle(fig, title + (f": {', '.join(common)}" if common else "") + smoke.title_suffix(presets))
     entries = [(h, text) for h, text in zip(handles, labels) if text] + [(h, h.get_label()) for h in extra]
     style.legend_below(fig, [h for h, _ in entries], [text for _, text in entries], max_columns=2)
 

@@ -6,6 +6,7 @@ it is created, so every figure module calls :func:`use` at import; sizes are the
 ticks, 11 pt legends at 150 dpi). A legend never lies over the data: figures with more than a few curves put it
 under the axes (:func:`legend_below`)."""
 import os
+import textwrap
 
 import matplotlib
 
@@ -24,6 +25,15 @@ MARKERS = "os^DvP*X"
 def use() -> None:
     """Set the project's font sizes and line widths in matplotlib's rcParams."""
     matplotlib.rcParams.update(FONTS)
+
+
+def suptitle(fig: "matplotlib.figure.Figure", text: str) -> None:
+    """A figure's title, broken into lines that fit its width (a long one was cut off at both ends): at most as many
+    characters a line as the width holds at 0.6 em a character of the title's size."""
+    size = matplotlib.rcParams["figure.titlesize"]
+    size = size if isinstance(size, (int, float)) else matplotlib.font_manager.FontProperties(size=size).get_size()
+    width = int(fig.get_figwidth() * 72 / (0.6 * size))
+    fig.suptitle(textwrap.fill(text, width=max(width, 20), break_long_words=False))
 
 
 def save(fig: "matplotlib.figure.Figure", path: str, layout: bool = True) -> None:
