@@ -39,12 +39,22 @@ if os.path.isdir(locate.lib_dir(PREFIX)):
     YADE_LOADED = True
 
 
+# The files that take longest, run first: with -n 2 --dist loadfile each worker takes the next file in the
+# collection's order, and the README's examples (one test of 3-6 min) collected near the end kept one worker busy
+# minutes after the other had finished (measured 2026-12-25: test_readme_examples 337 s, test_agglomerate and
+# test_crushing about 5 min each in all, test_energy 4 min).
+LONG_FIRST = ("test_readme_examples.py", "test_crushing.py", "test_agglomerate.py", "test_energy.py")
+
+
 @pytest.hookimpl(trylast=True)
 def pytest_collection_modifyitems(config, items):
-    """After -m has deselected, refuse to run YADE tests without the build."""
+    """After -m has deselected, refuse to run YADE tests without the build; then the long files first
+    (:data:`LONG_FIRST`), the rest in their order."""
     if not YADE_LOADED and any(item.get_closest_marker("yade") for item in items):
         raise pytest.UsageError(f"no YADE prefix with the plugin at {PREFIX}: run ./run.sh build first, "
                                 "or deselect the YADE tests with -m 'not yade'")
+    rank = {name: k for k, name in enumerate(LONG_FIRST)}
+    items.sort(key=lambda item: rank.get(os.path.basename(str(item.fspath)), len(LONG_FIRST)))
 
 
 @pytest.fixture(autouse=True)
