@@ -118,8 +118,8 @@ def test_without_numerical_damping_damped_sand_contacts_keep_the_books_and_the_g
     shear stiffness falls) create energy and blow the grain apart (measured: residual -23 %, every sphere off the
     plates). Damped ones (Table 2's e_n 0.5 in the sand-sand contacts, the shear force falling with its stiffness)
     keep the books within 5 % (measured -0.8 %) and most of the mass between the plates (measured 99 %). With wet
-    bonds of 1 GPa r², free rolling, as measured (with the default 100 MPa bonds 19 % of this small grain's mass left
-    the plates)."""
+    bonds of 1 GPa r², free rolling, as measured (with 100 MPa bonds 19 % of this small grain's mass left the
+    plates)."""
     earlier = dict(SMALL, damping=0.0, rolling_resistance=0.0, cohesion=1e9, unload=False)
     plain = crushing.Crushing(crushing.CrushingInputs(**dict(earlier, sand_contacts="plain"))).run().result()
     assert plain.scalars["energy_residual_share"] < -0.1 and plain.scalars["off_plates_mass_share"] > 0.5
@@ -159,9 +159,9 @@ def test_an_agglomerates_fragments_are_the_clusters_of_its_intact_bonds(agglomer
 @pytest.mark.slow
 def test_a_wet_agglomerate_holds_together_unloaded_and_a_dry_one_less():
     """The unloading test: wet, the fragments' wet bonds keep the greater part of the mass in one bonded cluster (the
-    tests' wet clusters survived unloading); dry only the grain bonds left intact join spheres. At bonds of 1 GPa r²:
-    at the default 100 MPa, set on a 0.8 mm grain of 656 spheres (0.93-0.98 there), this 0.4 mm grain of 64 keeps only
-    0.28 (docs/validation.md "The wet bonds' strength"): the criterion does not carry down to so small a grain."""
+    tests' wet clusters survived unloading); dry only the grain bonds left intact join spheres. At bonds of 1 GPa r² (the
+    default since the plates' contacts resist rolling; at 100 MPa, the criterion's value with free rolling on the
+    plates, this 0.4 mm grain of 64 spheres kept only 0.28: docs/validation.md "The wet bonds' strength")."""
     strong = dict(SMALL, cohesion=1e9)
     wet = crushing.Crushing(crushing.CrushingInputs(**strong)).run().result()
     dry = crushing.Crushing(crushing.CrushingInputs(**dict(strong, wet=False))).run().result()

@@ -68,8 +68,9 @@ EARLIER_MODEL = dict(grain="sphere", sand_contacts="plain", damping=0.2, rolling
 ROLLING_RESISTANCE = 0.3
 # the wet bonds' strength: the smallest of 1, 10, 100 and 1,000 MPa at which the wet AT bench grain (0.8 mm, seed 1)
 # unloaded keeps 90 % of its mass in one bonded cluster, the tests' one large cluster (docs/validation.md, "The
-# defaults, and the wet bonds' strength") [Pa]
-WET_BOND_STRENGTH = 1e8
+# defaults, and the wet bonds' strength"); 100 MPa with free rolling on the plates, 1,000 MPa since the plates'
+# contacts resist rolling too (AT keeps 0.857 at 100 MPa, 0.997 at 1,000; "Rolling resistance on the plates too") [Pa]
+WET_BOND_STRENGTH = 1e9
 # the agglomerate's grain bonds: the strength at which a 0.8 mm grain of 80 um spheres (seed 1, dry) peaks at the
 # breakage law's sigma_0 d^2 = 55 N between rigid plates (docs/validation.md, "A grain of bonded spheres") [Pa]
 GRAIN_BOND_STRENGTH = 1.4e9
