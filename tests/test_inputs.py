@@ -67,9 +67,9 @@ def test_a_run_file_gives_back_the_inputs_it_was_written_with():
     flat = inputs_dict(c)
     assert flat["diameter"] == c.diameter and flat["target_force"] == c.target_force   # derived, stored too
     assert inputs_from_dict(flat) == c
-    s = ShearInputs(c, mu_sand_steel=0.6, rolling_resistance=0.1)
+    s = ShearInputs(dataclasses.replace(c, rolling_contacts="sand"), mu_sand_steel=0.6, rolling_resistance=0.1)
     back = inputs_from_flat(shear_inputs(s))
-    assert back.crushing == c and back.mu_sand_steel == 0.6 and back.steel_friction == s.steel_friction
+    assert back.crushing == s.crushing and back.mu_sand_steel == 0.6 and back.steel_friction == s.steel_friction
     cal = CalibrationInputs(loads=(100.0, 500.0))
     assert specs.from_flat(CalibrationInputs, calibration_inputs(cal), "calibration").loads == cal.loads
 
@@ -185,7 +185,8 @@ def test_an_input_added_later_is_left_out_of_the_checkpoint_key_at_its_default()
     assert specs.key_of(CrushingInputs(**EARLIER_MODEL, grain_diameter=1.2e-3))["grain_diameter"] == 1.2e-3
     shear = specs.key_of(ShearInputs(CrushingInputs()))
     assert "rolling_resistance" not in shear and "crushing_grain_diameter" not in shear
-    assert specs.key_of(ShearInputs(CrushingInputs(), rolling_resistance=0.1))["rolling_resistance"] == 0.1
+    free = CrushingInputs(rolling_contacts="sand")       # the fragments roll freely on the plates
+    assert specs.key_of(ShearInputs(free, rolling_resistance=0.1))["rolling_resistance"] == 0.1
 
 
 @dataclasses.dataclass(frozen=True)

@@ -2,6 +2,7 @@
 records against the plates' own loads, the normal load held by the servo, one fragment between rigid plates, the
 unsanded reference, the peak measure, one-line errors, restart equivalence. The tests from a crushed state are in
 the slow tier (the crushing they start from costs 35 s of CPU)."""
+import dataclasses
 import math
 import os
 import re
@@ -80,6 +81,11 @@ def test_shear_inputs_refuse_bad_values_and_take_the_steel_friction_of_the_wet_f
                        (dict(rolling_resistance=0.1, sanded=False), "needs sand")):
         with pytest.raises(ValueError, match=match):
             shearing.ShearInputs(wet, **bad)
+    # a state crushed with rolling resistance on the plates (the default) keeps it: a second law is refused
+    with pytest.raises(ValueError, match="already resist rolling"):
+        shearing.ShearInputs(wet, rolling_resistance=0.1)
+    free = dataclasses.replace(wet, rolling_contacts="sand")         # fragments that roll freely on the plates
+    assert shearing.ShearInputs(free, rolling_resistance=0.1).rolling_resistance == 0.1
 
 
 def _shear_command(*args):
@@ -164,6 +170,10 @@ def test_every_contact_kind_gets_its_friction_and_new_contacts_too(crushed):
     from surfindent.dem.engines import find_engine
     run = _sanded(crushed, mu_sand_steel=0.3, mu_steel_steel=0.15, slip_distance=5e-6)
     run.run()
+    # the crushing's sand-steel rolling law (its default) goes on in the shearing, at the crushing's eta
+    steel_laws = [f for f in find_engine("contacts").lawDispatcher.functors
+                  if type(f).__name__ == "Law2_ScGeom_MindlinPhys_SandSteel"]
+    assert [f.rollingResistance for f in steel_laws] == [run.inputs.crushing.rolling_resistance] != [0.0]
     kinds = _friction_by_kind(run)
     assert kinds["sand-steel"] == {0.3} and kinds["steel"] <= {0.15}
     assert kinds["sand"] <= {round(math.tan(run.sc.grain_material.frictionAngle), 12)}   # (none may touch)
@@ -398,7 +408,9 @@ def test_the_table_row_of_a_run_and_of_the_unsanded_reference():
     rolling-resistance run, one at another slip speed and one from a crushing with another seed say so in their
     columns and in their figure labels."""
     from surfindent.reports.shear_summary import COLUMNS, table_row
-    inputs = dict(shearing.inputs_dict(shearing.ShearInputs(CrushingInputs(hardness=6e9, **SMALL))))
+    # a crushing whose fragments roll freely on the plates (a shearing's rolling resistance needs one)
+    crushed = CrushingInputs(hardness=6e9, rolling_contacts="sand", **SMALL)
+    inputs = dict(shearing.inputs_dict(shearing.ShearInputs(crushed)))
     scalars = dict(traction_peak=0.31234, traction_steady=0.2, sand_steel_normal_share=0.75, plates_touch=False,
                    slip=0.5e-3, breaks_during_shear=3, wall_time_s=3600.4)
     row = table_row("GB_small_H6_wet_shear", {"inputs": inputs, "scalars": scalars})

@@ -101,6 +101,12 @@ class ShearInputs:
         check(self, "shear")
         if not (self.sanded or self.rolling_resistance == 0):
             raise ValueError("shear: rolling_resistance needs sand (a sanded run)")
+        c = self.crushing
+        if self.rolling_resistance and c.rolling_contacts == "all" and c.rolling_resistance > 0:
+            raise ValueError(f"shear: the crushed state's sand-steel contacts already resist rolling (eta "
+                             f"{c.rolling_resistance:g}, its crushing's --rolling-resistance, kept through the "
+                             f"shearing); --rolling-resistance applies to states whose fragments roll freely on the "
+                             f"plates")
 
     @property
     def steel_friction(self) -> float:
@@ -447,12 +453,6 @@ class Shearing(CheckpointedRun):
         if eta == 0:
             return
         from yade import O
-        steel_law = find_engine("contacts").lawDispatcher.functors
-        carried = [f.rollingResistance for f in steel_law if type(f).__name__ == "Law2_ScGeom_MindlinPhys_SandSteel"]
-        if carried:
-            raise ValueError(f"shear: the crushed state's sand-steel contacts already resist rolling (eta "
-                             f"{carried[0]:g}, its crushing's --rolling-resistance); --rolling-resistance applies to "
-                             f"states whose fragments roll freely on the plates")
         steel_ids = set(self.sc.bottom_ids) | set(self.sc.top_ids)
         pairs = [i for i in O.interactions if i.isReal and type(i.phys).__name__ == "MindlinPhys"
                  and (i.id1 in steel_ids) != (i.id2 in steel_ids)]
