@@ -81,8 +81,8 @@ def test_the_moment_grows_at_its_stiffness_up_to_eta_times_the_fragments_radius_
 
 
 def test_free_rolling_and_steel_steel_contacts_carry_no_moment():
-    """eta = 0: no moment on a spun sand sphere (the law then is Hertz-Mindlin alone); two steel spheres (neither
-    dynamic) pressed together carry none either, whatever eta."""
+    """eta = 0: no moment on a spun sand sphere (the law adds none to Hertz-Mindlin's forces); two steel spheres
+    (neither dynamic) pressed together carry none either, whatever eta."""
     from yade import O, utils
     g, s = scene(0.0)
     O.bodies[g].state.angVel = (1e3, 0, 0)

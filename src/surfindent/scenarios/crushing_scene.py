@@ -298,6 +298,12 @@ class CrushingInputs:
         return preset if self.grain == "agglomerate" and preset is not None else GRAIN_DIAMETERS[self.sand]
 
     @property
+    def plates_resist_rolling(self) -> bool:
+        """Whether the sand-steel contacts resist rolling (``rolling_contacts`` all, ``rolling_resistance`` > 0): the
+        scene then has the plugin's Law2_ScGeom_MindlinPhys_SandSteel, and a shearing from it keeps it."""
+        return self.rolling_contacts == "all" and self.rolling_resistance > 0
+
+    @property
     def lift(self) -> float:
         """The unloading test's lift of the top plate [m]: ``unload_lift``, or the preset's (full 0.5 mm, small
         0.05 mm)."""
@@ -426,7 +432,7 @@ def build(inputs: CrushingInputs, with_grain: bool = True) -> CrushingScene:
                              verlet_dist=VERLET_FRACTION * inputs.breakage_law().d_limit,
                              time_stepper=time_stepper(inputs.dt_safety, dt_max),
                              sand_contacts=inputs.sand_contacts, rolling_resistance=inputs.rolling_resistance,
-                             steel_rolling=inputs.rolling_contacts == "all" and inputs.rolling_resistance > 0)
+                             steel_rolling=inputs.plates_resist_rolling)
     O.dt = inputs.dt_safety * dt_max
     bonds = None
     if pack is not None:

@@ -101,12 +101,11 @@ class ShearInputs:
         check(self, "shear")
         if not (self.sanded or self.rolling_resistance == 0):
             raise ValueError("shear: rolling_resistance needs sand (a sanded run)")
-        c = self.crushing
-        if self.rolling_resistance and c.rolling_contacts == "all" and c.rolling_resistance > 0:
+        if self.rolling_resistance and self.crushing.plates_resist_rolling:
             raise ValueError(f"shear: the crushed state's sand-steel contacts already resist rolling (eta "
-                             f"{c.rolling_resistance:g}, its crushing's --rolling-resistance, kept through the "
-                             f"shearing); --rolling-resistance applies to states whose fragments roll freely on the "
-                             f"plates")
+                             f"{self.crushing.rolling_resistance:g}, its crushing's --rolling-resistance, kept through "
+                             f"the shearing); --rolling-resistance applies to states whose fragments roll freely on "
+                             f"the plates")
 
     @property
     def steel_friction(self) -> float:
