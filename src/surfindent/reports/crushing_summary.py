@@ -7,7 +7,9 @@ measures, versions: what Fig. 14 needs) and ``crushing_runs.csv``, one row per r
 :data:`COLUMNS` (units in the names; hardness empty for rigid plates; force_kN the top plate's load at the end,
 plate_contact_load_share its share carried by plate-plate contacts, solid_volume_ratio the fragments' summed volume
 over the grain's, d50 by mass; seed and run, the seed of the strengths and the run's name, beyond the issue's
-columns, so that repeats with other strengths are told apart). Runs already in the summary are kept."""
+columns, so that repeats with other strengths are told apart; grain, the grain's representation, so that the runs of
+the earlier model, one sphere that splits, are told from the agglomerates' and a sweep's time estimate,
+:mod:`surfindent.sweeps.estimates`, does not take one for the other). Runs already in the summary are kept."""
 import json
 import os
 from typing import Optional
@@ -25,7 +27,7 @@ COLUMNS = ("sand", "plates", "hardness_GPa", "wet", "load_on", "force_kN", "max_
            "cluster_length_mm", "plates_touch", "plate_contact_load_share", "overlap_ratio_p80", "fragments",
            "solid_volume_ratio", "d50_um", "wall_time_s", "seed", "run", "energy_residual_share",
            "onset_share_below_limit", "onset_force_kN", "spread_r90_mm", "off_plates_mass_share",
-           "cluster_after_unload_share", "cluster_solid_fraction", "d10_um", "d90_um")
+           "cluster_after_unload_share", "cluster_solid_fraction", "d10_um", "d90_um", "grain")
 
 
 TEXT_GROUPS = ("inputs", "scalars", "versions", "input_units")
@@ -89,7 +91,7 @@ def table_row(name: str, run: dict) -> dict:
                 overlap_ratio_p80=f"{s['overlap_ratio_p80']:.4f}", fragments=int(s["fragments"]),
                 solid_volume_ratio=f"{s['solid_volume_ratio']:.4f}" if "solid_volume_ratio" in s else "",
                 d50_um=f"{s['d50'] * 1e6:.1f}" if "d50" in s else "", wall_time_s=f"{s['wall_time_s']:.0f}",
-                seed=inp.seed, run=name, **_newer(s))
+                seed=inp.seed, run=name, grain=inp.grain, **_newer(s))
 
 
 def _newer(s: dict) -> dict:
