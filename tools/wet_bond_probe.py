@@ -23,13 +23,13 @@ from surfindent.scenarios import crushing  # noqa: E402
 KEYS = ("energy_residual_share", "spread_r90", "off_plates_mass_share", "cluster_length", "max_depth_bottom",
         "fragments", "d10", "d50", "d90", "cluster_solid_fraction", "onset_share_below_limit", "onset_load",
         "cluster_after_unload_share", "unload_rest_speed", "steps", "wall_time_s", "iv_bottom", "plates_touch")
+BENCH = dict(grain_diameter=0.8e-3, plate_size=3e-3, unload_lift=0.1e-3)    # the bench: a 0.8 mm grain, 3 mm plates
 
 
 def main(argv):
     sand, cond, seed, cohesion, out = argv[:5]
     case = argv[5] if len(argv) > 5 else "bench"
-    size = dict(grain_diameter=0.8e-3, plate_size=3e-3, unload_lift=0.1e-3) if case == "bench" else \
-        dict(preset="small", hold_steps=2000)
+    size = BENCH if case == "bench" else dict(preset="small", hold_steps=2000)
     inputs = crushing.CrushingInputs(sand=sand, wet=cond == "wet", seed=int(seed), cohesion=float(cohesion) * 1e6,
                                      **size)
     result = crushing.Crushing(inputs).run().result()
