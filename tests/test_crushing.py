@@ -416,6 +416,35 @@ def test_a_killed_run_resumes_to_the_same_result(tmp_path, whole_crushing):
         np.testing.assert_array_equal(a["fragments/position"][()], b["fragments/position"][()])
 
 
+def test_the_bench_takes_no_profile_of_another_models_run_under_todays_name():
+    """The committed GB_full_H2.5_wet is the earlier model's run (one sphere that splits, about an hour) under the name
+    today's defaults (an agglomerate, 7-10 h) give: the benchmark projected an agglomerate's cost over its steps. The
+    profile's inputs are now compared: none differ for the run itself, the earlier model's for today's defaults."""
+    from surfindent.cli.bench_crushing import profile_differences
+    from surfindent.io.readers import read_run
+    from surfindent.scenarios.crushing_scene import inputs_from_dict
+    committed = os.path.join(ROOT, "data", "states", "crushing", "GB_full_H2.5_wet.h5")
+    assert profile_differences(committed, inputs_from_dict(read_run(committed)["inputs"])) == []
+    differs = profile_differences(committed, crushing.CrushingInputs())
+    assert "grain: sphere" in differs and "sand_contacts: plain" in differs, differs
+    assert not any(d.startswith(("sand:", "hardness:", "wet:")) for d in differs), differs
+
+
+@pytest.mark.slow
+def test_the_bench_at_todays_defaults_says_why_it_projects_nothing():
+    """Run at the defaults for a second: no projection from the committed run of another model, and the line says why
+    (it printed projected_full_run_h from the sphere run's steps)."""
+    bench = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "scripts", "bench_crushing.py"), "--seconds", "1"],
+                           capture_output=True, text=True, timeout=300, env=dict(os.environ, YADE_PREFIX=PREFIX),
+                           cwd=ROOT)
+    assert bench.returncode == 0, bench.stderr
+    lines = bench.stdout.strip().splitlines()
+    said = r"no projection: no run profile \(data/states/crushing/GB_full_H2\.5_wet\.h5 is a run of other inputs " \
+        r"\(grain: sphere, .*\); --profile gives one\)"
+    assert any(re.fullmatch(said, line) for line in lines), lines
+    assert re.fullmatch(r"steps_per_s=\S+ breakage_share=\S+ projected_full_run_h=nan phases=start", lines[-1]), lines
+
+
 def test_the_bench_projection_integrates_the_cost_per_step_over_the_profile():
     """Two recorded intervals of 100 steps at 1 and 3 fragments, phases measured at 1 fragment (100 steps/s)
     and 3 (50 steps/s): 100 x 0.01 + 100 x 0.02 = 3 s; at 2 fragments the cost is interpolated (0.015 s),

@@ -9,14 +9,15 @@ disturbed; the options must be the run's). It prints one line per phase and last
     steps_per_s=<steps per second over all phases> breakage_share=<breakage check / all engines>
     projected_full_run_h=<projection> phases=<the phases measured>
 
-The projection integrates the cost of a step over a finished run's step profile (``--profile FILE.h5``, a run
-file of the same options; default the committed final state's file of the run's name in data/states/crushing/,
-if there is one): each recorded interval of that run costs its steps times the time per step measured at its
-number of fragments, interpolated linearly between the phases measured and held constant beyond them. The
-projection is a lower bound when the profile reaches more fragments than the last phase measured (said on a
-line of its own), and nan without a profile. The unloading test (``--no-unload`` off) is not in the profile's
-records and comes on top. ``--threads 1`` and ``--threads 2`` on the same checkpoint measure what a second
-thread gives."""
+The projection integrates the cost of a step over a finished run's step profile (``--profile FILE.h5``, a run file of
+the same options, else a line names the inputs it differs in; default the committed final state's file of the run's
+name in data/states/crushing/, if there is one and it was made with the same inputs: the committed runs of the
+earlier model, one sphere that splits, bear today's default names and are no agglomerate's profile): each recorded
+interval of that run costs its steps times the time per step measured at its number of fragments, interpolated
+linearly between the phases measured and held constant beyond them. The projection is a lower bound when the profile
+reaches more fragments than the last phase measured (said on a line of its own), and nan without a profile. The
+unloading test (``--no-unload`` off) is not in the profile's records and comes on top. ``--threads 1`` and
+``--threads 2`` on the same checkpoint measure what a second thread gives."""
 import math
 import os
 import tempfile
@@ -26,8 +27,12 @@ import h5py
 import numpy as np
 
 from .. import paths
+from ..errors import UserError
 from ..io import checkpoint_files
+from ..io.readers import read_run
+from ..models.inputs import specs
 from ..scenarios.crushing import Crushing, CrushingInputs
+from ..scenarios.crushing_scene import inputs_from_dict
 from . import options
 from .crushing import run_name
 
@@ -63,6 +68,14 @@ def projected_seconds(profile_steps, profile_fragments, phase_fragments, phase_s
 def _profile(path):
     with h5py.File(path, "r") as f:
         return f["iteration"][()], f["n_fragments"][()]
+
+
+def profile_differences(path: str, inputs: CrushingInputs) -> list:
+    """The inputs of the run in ``path`` (a crushing run file) that differ from ``inputs``, each as ``name: the
+    profile's value`` in the fields' order (empty: the same run). Raises ValueError for another scenario's file."""
+    theirs = inputs_from_dict(read_run(path)["inputs"])
+    return [f"{name}: {getattr(theirs, name)}" for name in specs(inputs)
+            if getattr(theirs, name) != getattr(inputs, name)]
 
 
 def _measure(c, seconds):
@@ -103,12 +116,19 @@ def main(argv: list) -> int:
         ap.error("--no-start needs a --checkpoint")
     inputs = options.inputs_from(ap, CrushingInputs, args)
     profile = args.profile or os.path.join(STATES, run_name(inputs) + ".h5")
+    why = f"{os.path.abspath(profile)} does not exist; --profile gives one"
     if args.profile is not None and not os.path.isfile(profile):
         ap.error(f"--profile {os.path.abspath(profile)}: no such file")
     try:
         steps_profile = _profile(profile) if os.path.isfile(profile) else None
-    except (OSError, KeyError) as e:
+        other = profile_differences(profile, inputs) if steps_profile is not None else []
+    except (OSError, KeyError, ValueError, UserError) as e:
         ap.error(f"--profile {os.path.abspath(profile)} is not a crushing run file ({e})")
+    if other and args.profile is None:     # the committed run of this name is of another model: not this run's steps
+        why = f"{os.path.relpath(profile)} is a run of other inputs ({', '.join(other)}); --profile gives one"
+        steps_profile = None
+    elif other:
+        print(f"the profile's run differs from these inputs in {', '.join(other)}: its steps stand for this run's")
     options.start_yade(args)
     from yade import O
     O.timingEnabled = True
@@ -146,7 +166,7 @@ def main(argv: list) -> int:
     measured = [p for p in phases if p[1] > 0]
     projected = float("nan")
     if steps_profile is None:
-        print(f"no projection: no run profile ({os.path.abspath(profile)} does not exist; --profile gives one)")
+        print(f"no projection: no run profile ({why})")
     elif measured:
         iterations, fragments = steps_profile
         projected = projected_seconds(iterations, fragments, [p[3] for p in measured],
