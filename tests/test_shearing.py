@@ -86,6 +86,13 @@ def test_shear_inputs_refuse_bad_values_and_take_the_steel_friction_of_the_wet_f
         shearing.ShearInputs(wet, rolling_resistance=0.1)
     free = dataclasses.replace(wet, rolling_contacts="sand")         # fragments that roll freely on the plates
     assert shearing.ShearInputs(free, rolling_resistance=0.1).rolling_resistance == 0.1
+    # free rolling needs a state whose contacts resist rolling, and is not given with a rolling resistance
+    assert shearing.ShearInputs(wet, free_rolling=True).free_rolling
+    for crushed, bad, match in ((dataclasses.replace(wet, rolling_resistance=0.0), {}, "roll freely already"),
+                                (wet, dict(sanded=False), "roll freely already"),
+                                (free, dict(rolling_resistance=0.1), "contradict")):
+        with pytest.raises(ValueError, match=match):
+            shearing.ShearInputs(crushed, free_rolling=True, **bad)
 
 
 def _shear_command(*args):
@@ -186,6 +193,42 @@ def test_every_contact_kind_gets_its_friction_and_new_contacts_too(crushed):
                                                       mu_steel_steel=0.15, slip_distance=5e-6, hold_steps=100), None)
     unsanded.run()
     assert _friction_by_kind(unsanded) == {"steel": {0.15}, "sand-steel": set(), "sand": set()}
+
+
+def _moments(run):
+    """The rolling moments of the real contacts now, by kind: sand-sand (with their caps' levers) and sand-steel."""
+    from yade import O
+    steel = set(run.sc.bottom_ids) | set(run.sc.top_ids)
+    sand, sand_steel, levers = [], [], []
+    for i in O.interactions:
+        if i.isReal and ((i.id1 in steel) + (i.id2 in steel)) == 0:
+            sand.append(i.phys.momentBend.norm())
+            levers.append(i.phys.rollingLimit)
+        elif i.isReal and ((i.id1 in steel) + (i.id2 in steel)) == 1:
+            sand_steel.append(i.phys.momentBend.norm())
+    return np.array(sand), np.array(sand_steel), np.array(levers)
+
+
+@pytest.mark.yade
+@pytest.mark.slow
+def test_free_rolling_takes_the_crushings_rolling_resistance_out_of_every_contact(crushed):
+    """By default the crushed state's contacts keep their rolling moments into the slip (both kinds: some are not 0);
+    with free_rolling no contact carries one after the first steps, the sand-sand caps are 0 in the contacts the
+    state had and those the slip made, and the functors make no more."""
+    from surfindent.dem.engines import find_engine
+    kept = _sanded(crushed, slip_distance=5e-6)
+    kept.run()
+    sand, sand_steel, levers = _moments(kept)
+    assert sand.max() > 0 and sand_steel.max() > 0 and levers.min() > 0
+    free = _sanded(crushed, slip_distance=5e-6, free_rolling=True)
+    free.run()
+    sand, sand_steel, levers = _moments(free)
+    assert len(sand) and len(sand_steel)
+    assert sand.max() == 0 and sand_steel.max() == 0 and levers.max() == 0
+    loop = find_engine("contacts")
+    etas = {type(f).__name__: f.rollingResistance for f in list(loop.physDispatcher.functors)
+            + list(loop.lawDispatcher.functors) if hasattr(f, "rollingResistance")}
+    assert etas == {"Ip2_SandMat_SandMat_DampedSandPhys": 0.0, "Law2_ScGeom_MindlinPhys_SandSteel": 0.0}, etas
 
 
 @pytest.fixture(scope="module")
@@ -420,7 +463,7 @@ def test_the_table_row_of_a_run_and_of_the_unsanded_reference():
                        mu_steel_steel="0.1", traction_peak="0.3123", traction_steady="0.2000",
                        sand_steel_normal_share="0.7500", plates_touch=False, slip_mm="0.5000",
                        breaks_during_shear=3, wall_time_s="3600", rolling_resistance="0", slip_speed_m_s="1",
-                       crushing_seed=1)
+                       crushing_seed=1, crushing_rolling_resistance="0.3", free_rolling=False)
     from surfindent.reports.shear_figures import label
     rolling = dict(inputs, rolling_resistance=0.1)
     assert table_row("x", {"inputs": rolling, "scalars": scalars})["rolling_resistance"] == "0.1"
@@ -431,6 +474,10 @@ def test_the_table_row_of_a_run_and_of_the_unsanded_reference():
     repeat = dict(inputs, crushing_seed=2)
     assert table_row("x", {"inputs": repeat, "scalars": scalars})["crushing_seed"] == 2
     assert label({"inputs": repeat}) == label({"inputs": inputs}) + ", crushing seed 2"
+    free = dict(shearing.inputs_dict(shearing.ShearInputs(dataclasses.replace(crushed, rolling_contacts="all"),
+                                                          free_rolling=True)))
+    assert table_row("x", {"inputs": free, "scalars": scalars})["free_rolling"] is True
+    assert label({"inputs": free}) == label({"inputs": inputs}) + ", free rolling"
     unsanded = dict(inputs, sanded=False, crushing_plates="rigid")
     assert table_row("x", {"inputs": unsanded, "scalars": scalars})["sand"] == ""
     assert table_row("x", {"inputs": unsanded, "scalars": scalars})["hardness_GPa"] == ""

@@ -23,8 +23,9 @@ style.use()
 
 def label_parts(run: dict) -> list:
     """What names a shearing run (a run file's content, :func:`~surfindent.io.readers.read_run`), part by part (str):
-    sand (or unsanded), plates, wet or dry, rule, friction, the rolling resistance where there is one, the slip speed
-    and the crushing's seed where they are not the defaults."""
+    sand (or unsanded), plates, wet or dry, rule, friction, the rolling resistance where there is one (or free rolling
+    where the shearing takes the crushing's away), the slip speed and the crushing's seed where they are not the
+    defaults."""
     inp = inputs_from_flat(run["inputs"])
     c = inp.crushing
     parts = [c.sand if inp.sanded else "unsanded", "rigid" if c.plates == "rigid" else f"H = {c.hardness / 1e9:g} GPa",
@@ -32,6 +33,8 @@ def label_parts(run: dict) -> list:
              f"steel-steel {inp.steel_friction:g}"]
     if inp.rolling_resistance:
         parts.append(f"rolling eta {inp.rolling_resistance:g}")
+    if inp.free_rolling:
+        parts.append("free rolling")
     if inp.slip_speed != DEFAULT_SLIP_SPEED:
         parts.append(f"{inp.slip_speed:g} m/s")
     if c.seed != DEFAULT_SEED:

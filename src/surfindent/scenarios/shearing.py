@@ -14,7 +14,7 @@ sand-steel contacts also resist rolling (:meth:`Shearing._set_rolling`: YADE's m
 Hertz-Mindlin), on a crushed state whose sand-steel contacts roll freely (by default they do, as in the
 paper, whose Hertz-Mindlin contacts carry no moment). A state crushed with ``--rolling-contacts all`` (the
 crushing's default since 2026-12-25) keeps its contacts' rolling resistance, sand-sand and sand-steel, through
-the shearing.
+the shearing, unless ``free_rolling`` sets it to 0 in every contact (the reference that measures what it does).
 Both plates take the flow rule ``rule`` (``original``: Capozza & Hanley's, with lateral flow, so a plate
 can plough; ``adapted``: the paper's, normal flow only). Fragments still above the breakage limit break
 as in the crushing.
@@ -85,6 +85,11 @@ class ShearInputs:
                                             "is at most eta R_mean F_n, R_mean the mean of the two radii (YADE's "
                                             "Hertz-Mindlin moment law; 0: none, as in the paper)", 0.0, 1.0,
                                        tag=lambda v, i: f"roll{v:g}", added=True).field(0.0)
+    free_rolling: bool = flag("every contact rolls freely during the slip: the crushed state's rolling resistance "
+                              "(its crushing's eta, sand-sand and sand-steel, kept by default) set to 0 in the "
+                              "contacts it has and those it makes; the reference for what rolling resistance does to "
+                              "the traction", tag=lambda v, i: "freeroll" if v else "", label=lambda v: "free rolling",
+                              added=True).field(False)
     slip_speed: float = number("m/s", "speed of the top plate along x", 1e-4, 100.0,
                                tag=lambda v, i: f"v{v:g}").field(1.0)
     slip_distance: float = number("mm", "distance the top plate slides", 1e-3, 100.0,
@@ -101,6 +106,11 @@ class ShearInputs:
         check(self, "shear")
         if not (self.sanded or self.rolling_resistance == 0):
             raise ValueError("shear: rolling_resistance needs sand (a sanded run)")
+        if self.free_rolling and not (self.sanded and self.crushing.rolling_resistance > 0):
+            raise ValueError("shear: free_rolling needs a crushed state whose contacts resist rolling (its crushing's "
+                             "--rolling-resistance > 0); this one's fragments roll freely already")
+        if self.free_rolling and self.rolling_resistance:
+            raise ValueError("shear: free_rolling and rolling_resistance > 0 contradict each other; give one")
         if self.rolling_resistance and self.crushing.plates_resist_rolling:
             raise ValueError(f"shear: the crushed state's sand-steel contacts already resist rolling (eta "
                              f"{self.crushing.rolling_resistance:g}, its crushing's --rolling-resistance, kept through "
@@ -448,6 +458,8 @@ class Shearing(CheckpointedRun):
         is left free. Kept in the state: ``rolling_stiffness`` [N m/rad] and ``rolling_step_ratio``
         (dt sqrt(k_r / I) of the lightest fragment: the rotational oscillation's phase per step, stable well
         below 2)."""
+        if self.inputs.free_rolling:
+            self._free_rolling()
         eta = self.inputs.rolling_resistance
         if eta == 0:
             return
@@ -471,6 +483,20 @@ class Shearing(CheckpointedRun):
             i.phys.kr, i.phys.maxBendPl = k_r, eta * r
         inertia = min(O.bodies[g].state.inertia[0] for g in self.grain_ids())
         self.state.update(rolling_stiffness=k_r, rolling_step_ratio=O.dt * math.sqrt(k_r / inertia))
+
+    def _free_rolling(self):
+        """Every contact rolls freely from now on (``free_rolling``): eta 0 in the functors that make the sand-sand
+        contacts (:yref:`Ip2_SandMat_SandMat_DampedSandPhys`) and that moment the sand-steel ones
+        (:yref:`Law2_ScGeom_MindlinPhys_SandSteel`), and the sand-sand contacts' moments and caps set to 0 (a
+        sand-steel contact's moment goes to 0 at its next step, at its cap eta R F_n = 0)."""
+        from yade import O, Vector3
+        loop = find_engine("contacts")
+        for f in list(loop.physDispatcher.functors) + list(loop.lawDispatcher.functors):
+            if type(f).__name__ in ("Ip2_SandMat_SandMat_DampedSandPhys", "Law2_ScGeom_MindlinPhys_SandSteel"):
+                f.rollingResistance = 0.0
+        for i in O.interactions:
+            if i.isReal and type(i.phys).__name__ == "DampedSandPhys":
+                i.phys.rollingLimit, i.phys.momentBend = 0.0, Vector3(0, 0, 0)
 
     def _control(self):
         from yade import O
