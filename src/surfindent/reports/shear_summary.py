@@ -1,16 +1,17 @@
-"""The table of the shearing runs: one CSV row per run with the traction and the load shares. :func:`summarize` reads
-the complete shearing run files of any folder (naming each file left out: not marked complete, as a failed or
-interrupted run's file is not, or another scenario's) and writes ``shear_runs.csv`` with the columns :data:`COLUMNS`
-(run the file's name, preset the crushing's, ``small`` a smoke test; sand empty for the unsanded reference; hardness
-empty for rigid plates; traction_peak the largest mean over one grid period of slip, traction_steady the mean over
-whole grid periods in the last half of the slip; sand_steel_normal_share the share of the normal load through sand-
-steel contacts there; slip_mm the slip reached; breaks_during_shear the breakage events during the slip;
-rolling_resistance the sand-steel contacts' eta, 0 for none, the default, and for runs made before the option;
-slip_speed_m_s the top plate's speed [m/s], crushing_seed the seed of the crushing it starts from: the columns beyond
-the issue's, so that the rows of the option, of the slip speed's lever and of a repeat with other strengths are told
-apart; crushing_rolling_resistance the eta the crushed state's own contacts carry into the shearing, free_rolling
-whether the shearing set it to 0 in every contact). :func:`traction_per_period` gives a run's mean traction over each
-grid period of its slip."""
+"""The table of the shearing runs: one CSV row per run with the traction and the load shares.
+
+:func:`summarize` reads the complete shearing run files of any folder (naming each file left out: not marked
+complete, as a failed or interrupted run's file is not, or another scenario's) and writes ``shear_runs.csv`` with the
+columns :data:`COLUMNS` (run the file's name, preset the crushing's, ``small`` a smoke test; sand empty for the
+unsanded reference; hardness empty for rigid plates; traction_peak the largest mean over one grid period of slip,
+traction_steady the mean over whole grid periods in the last half of the slip; sand_steel_normal_share the share of
+the normal load through sand-steel contacts there; slip_mm the slip reached; breaks_during_shear the breakage events
+during the slip; rolling_resistance the sand-steel contacts' eta, 0 for none, the default, and for runs made before
+the option; slip_speed_m_s the top plate's speed [m/s], crushing_seed the seed of the crushing it starts from: the
+columns beyond the issue's, so that the rows of the option, of the slip speed's lever and of a repeat with other
+strengths are told apart; crushing_rolling_resistance the eta the crushed state's own contacts carry into the
+shearing, free_rolling whether the shearing set it to 0 in every contact). :func:`traction_per_period` gives a run's
+mean traction over each grid period of its slip."""
 import os
 from typing import Optional
 
