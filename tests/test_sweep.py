@@ -116,21 +116,27 @@ def test_a_dry_run_gives_the_expected_time_from_the_scenarios_committed_runs(tmp
 
 
 def test_a_crushing_row_of_todays_model_is_not_estimated_from_the_earlier_models_runs(tmp_path):
-    """The committed crushings are of the earlier model (one sphere that splits, about an hour each); a row of today's
-    defaults (an agglomerate grain: 7-10 h) was estimated from them at 66 min. The runs table names the grain, and
-    the row's estimate is unknown until an agglomerate's run is committed."""
+    """The committed crushings were of the earlier model (one sphere that splits, about an hour each) under the names
+    of today's defaults (an agglomerate grain: 7-10 h), and a row of today's defaults was estimated from them at 66
+    min. The runs table names the grain, and a row is estimated from the runs of its own grain only: unknown while
+    none is committed."""
     runs = estimates.committed_runs("crushing")
-    assert runs and {r["grain"] for r in runs} == {"sphere"}
-    assert estimates.expected_seconds({"grain": "agglomerate", "sand": "GB"}, runs) is None
-    assert estimates.expected_seconds({"grain": "sphere", "sand": "GB"}, runs) is not None
+    assert runs and all(r["grain"] in ("sphere", "agglomerate") for r in runs)
+    earlier = [dict(grain="sphere", sand="GB", seconds=3600.0)]
+    assert estimates.expected_seconds({"grain": "agglomerate", "sand": "GB"}, earlier) is None
+    assert estimates.expected_seconds({"grain": "sphere", "sand": "GB"}, earlier) == estimates.START_S + 3600.0
     p = subprocess.run([sys.executable, SWEEP, os.path.join(ROOT, "data", "sweeps", "crushing.csv"), "--scenario",
                         "crushing", "--out", str(tmp_path / "runs"), "--dry-run", "--only", "GB_full_H2.5_wet"],
                        capture_output=True, text=True, timeout=120, cwd=ROOT)
     assert p.returncode == 0, p.stderr
     line = next(line for line in p.stdout.splitlines() if "GB_full_H2.5_wet.h5" in line)
-    assert "# about" not in line, line
-    assert p.stdout.splitlines()[-1] == \
-        "expected: unknown (no committed run of data/results/crushing is like these)", p.stdout
+    own = [r["seconds"] for r in runs if r["grain"] == "agglomerate" and r["run"] == "GB_full_H2.5_wet"]
+    if own:     # today's run committed: estimated (from it and the agglomerate runs like it)
+        assert "# about" in line, line
+    else:
+        assert "# about" not in line, line
+        assert p.stdout.splitlines()[-1] == \
+            "expected: unknown (no committed run of data/results/crushing is like these)", p.stdout
 
 
 def test_a_shear_rows_estimate_is_from_the_runs_like_it_unsanded_and_slip_speed_included():
