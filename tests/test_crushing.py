@@ -417,28 +417,34 @@ def test_a_killed_run_resumes_to_the_same_result(tmp_path, whole_crushing):
 
 
 def test_the_bench_takes_no_profile_of_another_models_run_under_todays_name():
-    """The committed GB_full_H2.5_wet is the earlier model's run (one sphere that splits, about an hour) under the name
-    today's defaults (an agglomerate, 7-10 h) give: the benchmark projected an agglomerate's cost over its steps. The
-    profile's inputs are now compared: none differ for the run itself, the earlier model's for today's defaults."""
+    """The committed GB_full_H2.5_wet was the earlier model's run (one sphere that splits, about an hour) under the
+    name today's defaults (an agglomerate, 7-10 h) give: the benchmark projected an agglomerate's cost over its steps.
+    The profile's inputs are now compared: none differ for the run itself, each one that does is named."""
+    import dataclasses
     from surfindent.cli.bench_crushing import profile_differences
     from surfindent.io.readers import read_run
     from surfindent.scenarios.crushing_scene import inputs_from_dict
     committed = os.path.join(ROOT, "data", "states", "crushing", "GB_full_H2.5_wet.h5")
-    assert profile_differences(committed, inputs_from_dict(read_run(committed)["inputs"])) == []
-    differs = profile_differences(committed, crushing.CrushingInputs())
-    assert "grain: sphere" in differs and "sand_contacts: plain" in differs, differs
-    assert not any(d.startswith(("sand:", "hardness:", "wet:")) for d in differs), differs
+    theirs = inputs_from_dict(read_run(committed)["inputs"])
+    assert profile_differences(committed, theirs) == []
+    other = dataclasses.replace(theirs, grain="agglomerate" if theirs.grain == "sphere" else "sphere", seed=7)
+    assert profile_differences(committed, other) == [f"grain: {theirs.grain}", f"seed: {theirs.seed}"]
 
 
 @pytest.mark.slow
 def test_the_bench_at_todays_defaults_says_why_it_projects_nothing():
-    """Run at the defaults for a second: no projection from the committed run of another model, and the line says why
-    (it printed projected_full_run_h from the sphere run's steps)."""
+    """Run at the defaults for a second: while the committed run of that name is of another model (the earlier one's,
+    today), no projection, and the line says why (it printed projected_full_run_h from the sphere run's steps)."""
+    from surfindent.cli.bench_crushing import profile_differences
+    committed = os.path.join(ROOT, "data", "states", "crushing", "GB_full_H2.5_wet.h5")
     bench = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "scripts", "bench_crushing.py"), "--seconds", "1"],
                            capture_output=True, text=True, timeout=300, env=dict(os.environ, YADE_PREFIX=PREFIX),
                            cwd=ROOT)
     assert bench.returncode == 0, bench.stderr
     lines = bench.stdout.strip().splitlines()
+    if not profile_differences(committed, crushing.CrushingInputs()):      # today's run committed: projected over it
+        assert re.fullmatch(r"steps_per_s=\S+ breakage_share=\S+ projected_full_run_h=\d\S* phases=start", lines[-1])
+        return
     said = r"no projection: no run profile \(data/states/crushing/GB_full_H2\.5_wet\.h5 is a run of other inputs " \
         r"\(grain: sphere, .*\); --profile gives one\)"
     assert any(re.fullmatch(said, line) for line in lines), lines
