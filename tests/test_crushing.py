@@ -258,6 +258,19 @@ def test_a_dry_crushing_unloaded_leaves_its_heaviest_fragment_as_its_largest_clu
     assert dry.scalars["cluster_after_unload_share"] == pytest.approx(np.max(radii ** 3) / np.sum(radii ** 3),
                                                                       rel=1e-9)
     assert dry.scalars["unload_rest_speed"] >= 0
+    # the next heaviest and the large ones (of at least 5 % of the mass) are the fragments' too
+    shares = np.sort(radii ** 3)[::-1] / np.sum(radii ** 3)
+    assert dry.scalars["second_cluster_after_unload_share"] == pytest.approx(shares[1], rel=1e-9)
+    assert dry.scalars["large_clusters_after_unload"] == np.sum(shares >= crushing.LARGE_CLUSTER_SHARE) > 1
+
+
+def test_the_clusters_mass_shares_come_heaviest_first():
+    """Three clusters of 2, 3 and 2.5 kg: shares 3, 2.5, 2 over 7.5; the largest is the first; no spheres, none."""
+    from surfindent.models import clusters
+    shares = clusters.mass_shares([0, 0, 1, 2, 2, 2], [1.0, 1.0, 3.0, 1.0, 1.0, 0.5])
+    np.testing.assert_allclose(shares, np.array([3.0, 2.5, 2.0]) / 7.5, rtol=1e-15)
+    assert clusters.largest_mass_share([0, 0, 1, 2, 2, 2], [1.0, 1.0, 3.0, 1.0, 1.0, 0.5]) == shares[0]
+    assert len(clusters.mass_shares([], [])) == 0 and math.isnan(clusters.largest_mass_share([], []))
 
 
 @pytest.mark.slow

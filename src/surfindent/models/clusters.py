@@ -18,13 +18,20 @@ def cluster_labels(n: int, pairs: "np.typing.ArrayLike") -> np.ndarray:
     return rank[labels]
 
 
-def largest_mass_share(labels: "np.typing.ArrayLike", masses: "np.typing.ArrayLike") -> float:
-    """The mass share [-] of the heaviest cluster: the largest sum of ``masses`` (N,) [kg] over the spheres of one
-    label of ``labels`` (N,) (:func:`cluster_labels`) over the sum of all; NaN for no spheres."""
+def mass_shares(labels: "np.typing.ArrayLike", masses: "np.typing.ArrayLike") -> np.ndarray:
+    """The mass share [-] of each cluster, heaviest first: the sums of ``masses`` (N,) [kg] over the spheres of each
+    label of ``labels`` (N,) (:func:`cluster_labels`) over the sum of all; empty for no spheres."""
     labels, masses = np.asarray(labels, dtype=int), np.asarray(masses, dtype=float)
     if len(masses) == 0:
-        return float("nan")
-    return float(np.bincount(labels, weights=masses).max() / masses.sum())
+        return np.zeros(0)
+    sums = np.bincount(labels, weights=masses)
+    return np.sort(sums[sums > 0])[::-1] / masses.sum()
+
+
+def largest_mass_share(labels: "np.typing.ArrayLike", masses: "np.typing.ArrayLike") -> float:
+    """The mass share [-] of the heaviest cluster (:func:`mass_shares`' first); NaN for no spheres."""
+    shares = mass_shares(labels, masses)
+    return float(shares[0]) if len(shares) else float("nan")
 
 
 def in_plane_length(positions: "np.typing.ArrayLike", radii: "np.typing.ArrayLike") -> float:

@@ -169,7 +169,8 @@ FILE_UNITS = {
                      "plate_contacts", "plates_touch", "overlap_ratio_p80", "overlap_ratio_max",
                      "onset_share_below_limit", "fragments_off_plates", "energy_residual_share",
                      "energy_release_share", "off_plates_mass_share", "cluster_solid_fraction", "traction_drift",
-                     "steady", "cluster_after_unload_share", "grain_bonds_intact_share", "grain_bond_gap"), "-"),
+                     "steady", "cluster_after_unload_share", "grain_bonds_intact_share", "grain_bond_gap",
+                     "second_cluster_after_unload_share", "large_clusters_after_unload"), "-"),
     "spread_r90": "m",
     "onset_load": "N",
 }

@@ -9,7 +9,9 @@ plate_contact_load_share its share carried by plate-plate contacts, solid_volume
 over the grain's, d50 by mass; seed and run, the seed of the strengths and the run's name, beyond the issue's
 columns, so that repeats with other strengths are told apart; grain, the grain's representation, so that the runs of
 the earlier model, one sphere that splits, are told from the agglomerates' and a sweep's time estimate,
-:mod:`surfindent.sweeps.estimates`, does not take one for the other). Runs already in the summary are kept."""
+:mod:`surfindent.sweeps.estimates`, does not take one for the other; the unloaded second-heaviest cluster's mass
+share and the number of clusters of at least 5 % of the mass, one large cluster or several smaller ones). Runs
+already in the summary are kept."""
 import json
 import os
 from typing import Optional
@@ -27,7 +29,8 @@ COLUMNS = ("sand", "plates", "hardness_GPa", "wet", "load_on", "force_kN", "max_
            "cluster_length_mm", "plates_touch", "plate_contact_load_share", "overlap_ratio_p80", "fragments",
            "solid_volume_ratio", "d50_um", "wall_time_s", "seed", "run", "energy_residual_share",
            "onset_share_below_limit", "onset_force_kN", "spread_r90_mm", "off_plates_mass_share",
-           "cluster_after_unload_share", "cluster_solid_fraction", "d10_um", "d90_um", "grain")
+           "cluster_after_unload_share", "cluster_solid_fraction", "d10_um", "d90_um", "grain",
+           "second_cluster_after_unload_share", "large_clusters_after_unload")
 
 
 TEXT_GROUPS = ("inputs", "scalars", "versions", "input_units")
@@ -104,4 +107,6 @@ def _newer(s: dict) -> dict:
                 off_plates_mass_share=text("off_plates_mass_share", 1, ".4f"),
                 cluster_after_unload_share=text("cluster_after_unload_share", 1, ".4f"),
                 cluster_solid_fraction=text("cluster_solid_fraction", 1, ".4f"),
-                d10_um=text("d10", 1e6, ".1f"), d90_um=text("d90", 1e6, ".1f"))
+                d10_um=text("d10", 1e6, ".1f"), d90_um=text("d90", 1e6, ".1f"),
+                second_cluster_after_unload_share=text("second_cluster_after_unload_share", 1, ".4f"),
+                large_clusters_after_unload=text("large_clusters_after_unload", 1, ".0f"))

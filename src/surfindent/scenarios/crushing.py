@@ -51,6 +51,7 @@ INERTIAL_FROM_LOAD = 0.01   # the inertial number is reported from 1 % of the ta
 # a full run's step at every record); a bond broken since shows in the records and the fragments up to 10 records late
 BOND_UPDATE_RECORDS = 10
 UNLOAD_SNAPSHOT = "crushing_loaded"     # O.saveTmp's name for the loaded scene while the unloading test runs
+LARGE_CLUSTER_SHARE = 0.05      # unloaded, a bonded cluster of at least this share of the grain's mass counts as large
 
 
 def outside_plates(positions: "np.typing.ArrayLike", inputs: CrushingInputs) -> np.ndarray:
@@ -244,7 +245,10 @@ class Crushing(CheckpointedRun):
         -------
         dict
             ``cluster_after_unload_share``: the mass share of the heaviest bonded cluster [-] (dry: the heaviest
-            fragment's); ``unload_rest_speed``: the fastest fragment's speed at the end of the rest [m/s].
+            fragment's); ``second_cluster_after_unload_share``: the next one's [-]; ``large_clusters_after_unload``:
+            how many hold at least :data:`LARGE_CLUSTER_SHARE` of the mass [-] (one large cluster, or several
+            smaller ones: model-spec's crushing tests, docs/validation.md); ``unload_rest_speed``: the fastest
+            fragment's speed at the end of the rest [m/s].
         """
         from yade import O
         self.ledger.fold()
@@ -265,7 +269,10 @@ class Crushing(CheckpointedRun):
         ids = self.grain_ids()
         labels = clusters.cluster_labels(len(ids), touching_pairs(ids, bonded=True))
         masses = [O.bodies[i].state.mass for i in ids]
-        out = dict(cluster_after_unload_share=clusters.largest_mass_share(labels, masses),
+        shares = clusters.mass_shares(labels, masses)
+        out = dict(cluster_after_unload_share=float(shares[0]),
+                   second_cluster_after_unload_share=float(shares[1]) if len(shares) > 1 else 0.0,
+                   large_clusters_after_unload=int(np.sum(shares >= LARGE_CLUSTER_SHARE)),
                    unload_rest_speed=max(O.bodies[i].state.vel.norm() for i in ids))
         with checkpoint.ctrl_c_deferred():
             O.loadTmp(UNLOAD_SNAPSHOT)
@@ -606,8 +613,9 @@ class Crushing(CheckpointedRun):
             the unloading test's (:meth:`unload`; NaN without it).
         """
         out = self._loaded if self._loaded is not None else self._result_now()
-        out.scalars.update(dict(dict(cluster_after_unload_share=float("nan"), unload_rest_speed=float("nan")),
-                                **self._unloaded))
+        out.scalars.update(dict(dict(cluster_after_unload_share=float("nan"), unload_rest_speed=float("nan"),
+                                     second_cluster_after_unload_share=float("nan"),
+                                     large_clusters_after_unload=float("nan")), **self._unloaded))
         return out
 
     def _result_now(self) -> RunResult:
