@@ -265,12 +265,11 @@ def test_a_dry_crushing_unloaded_leaves_its_heaviest_fragment_as_its_largest_clu
 
 
 def test_the_clusters_mass_shares_come_heaviest_first():
-    """Three clusters of 2, 3 and 2.5 kg: shares 3, 2.5, 2 over 7.5; the largest is the first; no spheres, none."""
+    """Three clusters of 2, 3 and 2.5 kg: shares 3, 2.5, 2 over 7.5, the largest first; no spheres, none."""
     from surfindent.models import clusters
     shares = clusters.mass_shares([0, 0, 1, 2, 2, 2], [1.0, 1.0, 3.0, 1.0, 1.0, 0.5])
     np.testing.assert_allclose(shares, np.array([3.0, 2.5, 2.0]) / 7.5, rtol=1e-15)
-    assert clusters.largest_mass_share([0, 0, 1, 2, 2, 2], [1.0, 1.0, 3.0, 1.0, 1.0, 0.5]) == shares[0]
-    assert len(clusters.mass_shares([], [])) == 0 and math.isnan(clusters.largest_mass_share([], []))
+    assert len(clusters.mass_shares([], [])) == 0
 
 
 @pytest.mark.slow
@@ -439,9 +438,9 @@ def test_the_bench_takes_no_profile_of_another_models_run_under_todays_name():
     from surfindent.scenarios.crushing_scene import inputs_from_dict
     committed = os.path.join(ROOT, "data", "states", "crushing", "GB_full_H2.5_wet.h5")
     theirs = inputs_from_dict(read_run(committed)["inputs"])
-    assert profile_differences(committed, theirs) == []
+    assert profile_differences(theirs, theirs) == []
     other = dataclasses.replace(theirs, grain="agglomerate" if theirs.grain == "sphere" else "sphere", seed=7)
-    assert profile_differences(committed, other) == [f"grain: {theirs.grain}", f"seed: {theirs.seed}"]
+    assert profile_differences(theirs, other) == [f"grain: {theirs.grain}", f"seed: {theirs.seed}"]
 
 
 @pytest.mark.slow
@@ -449,7 +448,10 @@ def test_the_bench_at_todays_defaults_says_why_it_projects_nothing():
     """Run at the defaults for a second: while the committed run of that name is of another model (the earlier one's,
     today), no projection, and the line says why (it printed projected_full_run_h from the sphere run's steps)."""
     from surfindent.cli.bench_crushing import profile_differences
-    committed = os.path.join(ROOT, "data", "states", "crushing", "GB_full_H2.5_wet.h5")
+    from surfindent.io.readers import read_run
+    from surfindent.scenarios.crushing_scene import inputs_from_dict
+    committed = inputs_from_dict(read_run(os.path.join(ROOT, "data", "states", "crushing", "GB_full_H2.5_wet.h5"))
+                                 ["inputs"])
     bench = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "scripts", "bench_crushing.py"), "--seconds", "1"],
                            capture_output=True, text=True, timeout=300, env=dict(os.environ, YADE_PREFIX=PREFIX),
                            cwd=ROOT)

@@ -23,7 +23,6 @@ import os
 import tempfile
 import time
 
-import h5py
 import numpy as np
 
 from .. import paths
@@ -66,14 +65,15 @@ def projected_seconds(profile_steps, profile_fragments, phase_fragments, phase_s
 
 
 def _profile(path):
-    with h5py.File(path, "r") as f:
-        return f["iteration"][()], f["n_fragments"][()]
+    """A finished crushing run's step profile and inputs: ``((iterations, fragments), inputs)``; ValueError for
+    another scenario's file, UserError for one not complete."""
+    run = read_run(path)
+    return (run["iteration"], run["n_fragments"]), inputs_from_dict(run["inputs"])
 
 
-def profile_differences(path: str, inputs: CrushingInputs) -> list:
-    """The inputs of the run in ``path`` (a crushing run file) that differ from ``inputs``, each as ``name: the
-    profile's value`` in the fields' order (empty: the same run). Raises ValueError for another scenario's file."""
-    theirs = inputs_from_dict(read_run(path)["inputs"])
+def profile_differences(theirs: CrushingInputs, inputs: CrushingInputs) -> list:
+    """The inputs of a profile's run (``theirs``) that differ from ``inputs``, each as ``name: the profile's value`` in
+    the fields' order (empty: the same run)."""
     return [f"{name}: {getattr(theirs, name)}" for name in specs(inputs)
             if getattr(theirs, name) != getattr(inputs, name)]
 
@@ -120,8 +120,8 @@ def main(argv: list) -> int:
     if args.profile is not None and not os.path.isfile(profile):
         ap.error(f"--profile {os.path.abspath(profile)}: no such file")
     try:
-        steps_profile = _profile(profile) if os.path.isfile(profile) else None
-        other = profile_differences(profile, inputs) if steps_profile is not None else []
+        steps_profile, theirs = _profile(profile) if os.path.isfile(profile) else (None, None)
+        other = profile_differences(theirs, inputs) if theirs is not None else []
     except (OSError, KeyError, ValueError, UserError) as e:
         ap.error(f"--profile {os.path.abspath(profile)} is not a crushing run file ({e})")
     if other and args.profile is None:     # the committed run of this name is of another model: not this run's steps

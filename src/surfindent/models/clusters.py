@@ -28,12 +28,6 @@ def mass_shares(labels: "np.typing.ArrayLike", masses: "np.typing.ArrayLike") ->
     return np.sort(sums[sums > 0])[::-1] / masses.sum()
 
 
-def largest_mass_share(labels: "np.typing.ArrayLike", masses: "np.typing.ArrayLike") -> float:
-    """The mass share [-] of the heaviest cluster (:func:`mass_shares`' first); NaN for no spheres."""
-    shares = mass_shares(labels, masses)
-    return float(shares[0]) if len(shares) else float("nan")
-
-
 def in_plane_length(positions: "np.typing.ArrayLike", radii: "np.typing.ArrayLike") -> float:
     """Largest extent [m] in the x-y plane of spheres at ``positions`` (N, 3) [m] with ``radii`` (N,) [m]: the largest
     distance between two sphere centres projected on x-y, plus both radii (of the spheres of the convex hull of the

@@ -247,7 +247,7 @@ class Crushing(CheckpointedRun):
             ``cluster_after_unload_share``: the mass share of the heaviest bonded cluster [-] (dry: the heaviest
             fragment's); ``second_cluster_after_unload_share``: the next one's [-]; ``large_clusters_after_unload``:
             how many hold at least :data:`LARGE_CLUSTER_SHARE` of the mass [-] (one large cluster, or several
-            smaller ones: model-spec's crushing tests, docs/validation.md); ``unload_rest_speed``: the fastest
+            smaller ones, as the crushing tests found: docs/validation.md); ``unload_rest_speed``: the fastest
             fragment's speed at the end of the rest [m/s].
         """
         from yade import O

@@ -304,6 +304,8 @@ class Shearing(CheckpointedRun):
                           depth_before={"bottom": self.sc.bottom.plastic_disp.tolist(),
                                         "top": self.sc.top.plastic_disp.tolist()})
         self._set_friction()
+        if self.inputs.free_rolling:
+            self._free_rolling()
         self._set_rolling()
         if self.state["phase"] == "slip":
             self.state["x0"] = O.bodies[self.sc.top_ids[0]].state.pos[0]
@@ -458,8 +460,6 @@ class Shearing(CheckpointedRun):
         is left free. Kept in the state: ``rolling_stiffness`` [N m/rad] and ``rolling_step_ratio``
         (dt sqrt(k_r / I) of the lightest fragment: the rotational oscillation's phase per step, stable well
         below 2)."""
-        if self.inputs.free_rolling:
-            self._free_rolling()
         eta = self.inputs.rolling_resistance
         if eta == 0:
             return
