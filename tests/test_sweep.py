@@ -282,6 +282,17 @@ def _fake_scenario(tmp_path):
     return str(path)
 
 
+def test_the_local_cluster_listens_on_loopback_only_and_keeps_its_bookkeeping_slow():
+    import dask
+    import psutil
+    with dask_runner.local_client(2) as client:
+        listening = {c.laddr for c in psutil.Process().connections(kind="inet") if c.status == psutil.CONN_LISTEN}
+        assert listening and all(a.ip == "127.0.0.1" for a in listening), f"the local cluster listens on {listening}"
+        assert client.submit(dask.config.get, "distributed.worker.profile.interval").result() == "1s"
+        assert client.submit(dask.config.get, "distributed.scheduler.work-stealing").result() is False
+    assert dask.config.get("distributed.worker.profile.interval") != "1s"       # dask's own setting again after
+
+
 def test_a_failed_run_is_reported_with_its_log_and_the_others_finish(tmp_path):
     script = _fake_scenario(tmp_path)
     runs = [dask_runner.SweepRun(n, script, args, str(tmp_path / "new folder" / f"{n}.h5"))

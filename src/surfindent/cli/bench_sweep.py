@@ -5,10 +5,12 @@ swept twice through :mod:`surfindent.sweeps.dask_runner` on a local cluster, wit
 ``--workers``, in fresh folders; the wall times include starting and stopping the cluster. The last line is
 
     workers=<N> speedup=<T_1 / T_N> efficiency=<speedup / N> overhead_s_per_run=<(T_1 - sum of the runs) / 8>
+    idle_cpu_share=<the sweep process's CPU time / wall time while its workers wait on runs>
 
 where a run's time is that of its YADE process (python3, import of YADE, the run, its file), so the overhead is
-what the sweep adds: the cluster, the resume check, the lock, the log. Targets: speedup >= 1.8 with two workers on
-two cores, overhead <= 1 s per run. Run it on an otherwise idle machine: both sweeps share it with whatever else
+what the sweep adds: the cluster, the resume check, the lock, the log; the idle share (of one core) is what the sweep
+process takes from hours-long runs, measured over :data:`IDLE_SECONDS` while each worker waits on a process that
+sleeps. Targets: speedup >= 1.8 with two workers on two cores, overhead <= 1 s per run, idle share <= 0.02. Run it on an otherwise idle machine: both sweeps share it with whatever else
 runs."""
 import os
 import tempfile
@@ -19,6 +21,7 @@ from ..sweeps import dask_runner
 from . import options
 
 VELOCITIES = (5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0)        # [m/s]
+IDLE_SECONDS = 20.0     # [s] the idle share's measuring time
 
 
 def sweep_once(folder: str, workers: int) -> tuple:
@@ -37,6 +40,23 @@ def sweep_once(folder: str, workers: int) -> tuple:
     return wall, sum(r["seconds"] for r in results)
 
 
+def idle_cpu_share(folder: str, workers: int) -> float:
+    """The sweep process's CPU time over :data:`IDLE_SECONDS` of wall time [fraction of one core] while each of its
+    ``workers`` waits on a run process that sleeps (as a sweep of long runs spends its time)."""
+    script = os.path.join(folder, "sleeper.py")
+    with open(script, "w") as f:
+        f.write(f"import time; time.sleep({IDLE_SECONDS + 10.0})\n")
+    runs = [dask_runner.SweepRun(f"sleep{i}", script, [], os.path.join(folder, f"sleep{i}.h5")) for i in range(workers)]
+    with dask_runner.local_client(workers) as client:
+        futures = client.map(dask_runner.run_one, runs, pure=False)
+        time.sleep(5.0)         # the cluster started, the processes running
+        cpu, wall = time.process_time(), time.time()
+        time.sleep(IDLE_SECONDS)
+        share = (time.process_time() - cpu) / (time.time() - wall)
+        client.gather(futures)
+    return share
+
+
 def main(argv: list) -> int:
     """Run the benchmark (the last line printed is the measures); returns the exit status."""
     ap = options.parser("Eight short impact runs swept with one and with N dask workers: speed-up, overhead.")
@@ -48,8 +68,10 @@ def main(argv: list) -> int:
         t1, runs1 = sweep_once(os.path.join(tmp, "one"), 1)
         print(f"{len(VELOCITIES)} runs, {args.workers} workers:", flush=True)
         tn, _ = sweep_once(os.path.join(tmp, "many"), args.workers)
+        print(f"the sweep process's CPU while {args.workers} runs go on ({IDLE_SECONDS:g} s):", flush=True)
+        idle = idle_cpu_share(tmp, args.workers)
     speedup = t1 / tn
     print(f"1 worker: {t1:.1f} s (runs {runs1:.1f} s), {args.workers} workers: {tn:.1f} s")
     print(f"workers={args.workers} speedup={speedup:.3f} efficiency={speedup / args.workers:.3f} "
-          f"overhead_s_per_run={(t1 - runs1) / len(VELOCITIES):.3f}")
+          f"overhead_s_per_run={(t1 - runs1) / len(VELOCITIES):.3f} idle_cpu_share={idle:.4f}")
     return 0

@@ -269,18 +269,31 @@ def _worker_address():
         return None
 
 
+# dask's periodic work that a sweep of runs lasting minutes to hours does not need, slowed down in the local cluster:
+# the workers' stack sampling (every 10 ms), work stealing (every 100 ms), the event loop's tick (20 ms) and the memory
+# monitor (100 ms). With dask's defaults the sweep process took 5.3 % of a core while its two workers waited on their
+# runs, 0.8 % with these (distributed 2022.12 on Debian 12; CPU taken from the runs; scripts/bench_sweep.py measures it).
+QUIET_LOCAL_CLUSTER = {"distributed.worker.profile.interval": "1s", "distributed.worker.profile.cycle": "10s",
+                       "distributed.scheduler.work-stealing": False, "distributed.admin.tick.interval": "1s",
+                       "distributed.worker.memory.monitor-interval": "1s"}
+
+
 @contextlib.contextmanager
 def local_client(jobs: int) -> Iterator:
-    """A dask client of a cluster inside this process: ``jobs`` workers (runs at a time) of one thread each.
+    """A dask client of a cluster inside this process: ``jobs`` workers (runs at a time) of one thread each, its
+    status pages on 127.0.0.1 (dask's HTTP servers cannot be switched off: without an address they listen on every
+    interface, 8787 first), dask's periodic bookkeeping slowed (:data:`QUIET_LOCAL_CLUSTER`).
 
     Once the cluster is closed, asyncio's log is off in this process: on a busy machine dask's closing of its
     in-process comms times out inside futures nobody reads, and asyncio printed "Future exception was never
     retrieved ... TimeoutError" when they were collected, after the sweep's last line (seen with two sweeps on
     two busy cores; the runs' files were right)."""
+    import dask
     from distributed import Client, LocalCluster
     try:
-        with LocalCluster(n_workers=jobs, threads_per_worker=1, processes=False, dashboard_address="127.0.0.1:0",
-                          worker_dashboard_address="127.0.0.1:0") as cluster, Client(cluster) as client:
+        with dask.config.set(QUIET_LOCAL_CLUSTER), \
+                LocalCluster(n_workers=jobs, threads_per_worker=1, processes=False, dashboard_address="127.0.0.1:0",
+                             worker_dashboard_address="127.0.0.1:0") as cluster, Client(cluster) as client:
             yield client
     finally:
         logging.getLogger("asyncio").setLevel(logging.CRITICAL)
