@@ -1,6 +1,7 @@
 """tools/park_checkpoints.py keeps a sweep's checkpoints in the repository across machines: parked and put back, a
-checkpoint is the same bytes and resumes (its digests hold); a finished run's parked copy goes and is not put back; a newer checkpoint in
-place is not replaced; a damaged parked copy is refused in one line. No YADE: the scene is a file of random bytes."""
+checkpoint is the same bytes and resumes (its digests hold); a finished run's parked copy goes and is not put back; a
+newer checkpoint in place is not replaced; a damaged parked copy is refused in one line. No YADE: the scene is a file
+of random bytes."""
 import os
 import shutil
 import subprocess
@@ -41,7 +42,8 @@ def test_a_parked_checkpoint_comes_back_the_same_and_resumes(tmp_path):
     done = _tool("park", out, "--parked", parked)
     assert done.returncode == 0, done.stderr
     assert "A.ckpt: step 50,000 parked" in done.stdout and "B.ckpt: step 100,000 parked" in done.stdout
-    assert sorted(os.listdir(parked / "B.ckpt")) == ["latest.json", "records-100000.json.xz", "scene-100000.yade.bin.xz"]
+    assert sorted(os.listdir(parked / "B.ckpt")) == ["latest.json", "records-100000.json.xz",
+                                                     "scene-100000.yade.bin.xz"]
     shutil.rmtree(out)                               # a new machine: no out/
     back = _tool("unpark", out, "--parked", parked)
     assert back.returncode == 0, back.stderr

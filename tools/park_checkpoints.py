@@ -14,11 +14,11 @@ On the next machine, after the set-up::
     /usr/bin/python3 tools/park_checkpoints.py unpark out/crushing      # then the sweep's own command
 
 puts each parked checkpoint back into ``out/crushing/<name>.ckpt`` unless that folder holds one of the same or a later
-step or the run's file ``<name>.h5`` is complete, decompressed and checked against the same digests, so the sweep resumes the runs from it. Once a run is finished,
-``park`` removes its parked copy (the folder holds no checkpoint any more); commit that too. A checkpoint's key names
-the YADE version and the scene's layout, so one parked on Debian 12 resumes on Debian 12 only (on Debian 13 the run
-refuses it in one line and starts again). Each park adds the parked files' size to the repository's history: park at a
-session's end, not at every checkpoint.
+step or the run's file ``<name>.h5`` is complete, decompressed and checked against the same digests, so the sweep
+resumes the runs from it. Once a run is finished, ``park`` removes its parked copy (the folder holds no checkpoint any
+more); commit that too. A checkpoint's key names the YADE version and the scene's layout, so one parked on Debian 12
+resumes on Debian 12 only (on Debian 13 the run refuses it in one line: delete it there to start again). Each park adds the parked
+files' size to the repository's history: park at a session's end, not at every checkpoint.
 
 Prints a line per run; exits 1 with one line when a checkpoint is damaged (its digests do not match) or the folder is
 missing."""
@@ -73,8 +73,8 @@ def _park_one(folder: str, pointer: dict, into: str) -> None:
 
 
 def park(out: str, parked: str) -> list:
-    """Park the newest checkpoint of every unfinished run in ``out`` into ``parked`` and remove the parked copies of runs
-    that hold no checkpoint in ``out`` any more (finished); returns the lines to print."""
+    """Park the newest checkpoint of every unfinished run in ``out`` into ``parked`` and remove the parked copies of
+    runs that hold no checkpoint in ``out`` any more (finished); returns the lines to print."""
     if not os.path.isdir(out):
         raise UserError(f"{out} is no folder")
     lines = []

@@ -2,16 +2,17 @@
 
 The same eight runs (scripts/impact.py on the grid rs = 0.25 mm, ov = 2, V = 5 to 40 m/s, a few seconds each) are
 swept twice through :mod:`surfindent.sweeps.dask_runner` on a local cluster, with one worker, then with
-``--workers``, in fresh folders; the wall times include starting and stopping the cluster. The last line is
+``--workers``, in fresh folders; the wall times include starting and stopping the cluster. The last line is (one
+line)
 
-    workers=<N> speedup=<T_1 / T_N> efficiency=<speedup / N> overhead_s_per_run=<(T_1 - sum of the runs) / 8>
+    workers=<N> speedup=<T_1 / T_N> efficiency=<speedup / N> overhead_s_per_run=<(T_1 - sum of the runs) / 8> \
     idle_cpu_share=<the sweep process's CPU time / wall time while its workers wait on runs>
 
 where a run's time is that of its YADE process (python3, import of YADE, the run, its file), so the overhead is
 what the sweep adds: the cluster, the resume check, the lock, the log; the idle share (of one core) is what the sweep
 process takes from hours-long runs, measured over :data:`IDLE_SECONDS` while each worker waits on a process that
-sleeps. Targets: speedup >= 1.8 with two workers on two cores, overhead <= 1 s per run, idle share <= 0.02. Run it on an otherwise idle machine: both sweeps share it with whatever else
-runs."""
+sleeps. Targets: speedup >= 1.8 with two workers on two cores, overhead <= 1 s per run, idle share <= 0.02. Run it
+on an otherwise idle machine: both sweeps share it with whatever else runs."""
 import os
 import tempfile
 import time

@@ -272,7 +272,8 @@ def _worker_address():
 # dask's periodic work that a sweep of runs lasting minutes to hours does not need, slowed down in the local cluster:
 # the workers' stack sampling (every 10 ms), work stealing (every 100 ms), the event loop's tick (20 ms) and the memory
 # monitor (100 ms). With dask's defaults the sweep process took 5.3 % of a core while its two workers waited on their
-# runs, 0.8 % with these (distributed 2022.12 on Debian 12; CPU taken from the runs; scripts/bench_sweep.py measures it).
+# runs, 0.8 % with these (distributed 2022.12 on Debian 12; CPU taken from the runs; scripts/bench_sweep.py measures
+# it).
 QUIET_LOCAL_CLUSTER = {"distributed.worker.profile.interval": "1s", "distributed.worker.profile.cycle": "10s",
                        "distributed.scheduler.work-stealing": False, "distributed.admin.tick.interval": "1s",
                        "distributed.worker.memory.monitor-interval": "1s"}
