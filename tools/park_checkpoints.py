@@ -17,8 +17,8 @@ puts each parked checkpoint back into ``out/crushing/<name>.ckpt`` unless that f
 step or the run's file ``<name>.h5`` is complete, decompressed and checked against the same digests, so the sweep
 resumes the runs from it. Once a run is finished, ``park`` removes its parked copy (the folder holds no checkpoint any
 more); commit that too. A checkpoint's key names the YADE version and the scene's layout, so one parked on Debian 12
-resumes on Debian 12 only (on Debian 13 the run refuses it in one line: delete it there to start again). Each park adds the parked
-files' size to the repository's history: park at a session's end, not at every checkpoint.
+resumes on Debian 12 only (on Debian 13 the run refuses it in one line: delete it there to start again). Each park adds
+the parked files' size to the repository's history: park at a session's end, not at every checkpoint.
 
 Prints a line per run; exits 1 with one line when a checkpoint is damaged (its digests do not match) or the folder is
 missing."""
