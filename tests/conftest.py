@@ -43,7 +43,8 @@ if os.path.isdir(locate.lib_dir(PREFIX)):
 # collection's order, and the README's examples (one test of 3-6 min) collected near the end kept one worker busy
 # minutes after the other had finished (measured 2026-12-25: test_readme_examples 337 s, test_agglomerate and
 # test_crushing about 5 min each in all, test_energy 4 min).
-LONG_FIRST = ("test_readme_examples.py", "test_crushing.py", "test_agglomerate.py", "test_energy.py")
+LONG_FIRST = ("test_readme_examples.py", "test_crushing.py", "test_agglomerate.py", "test_shearing.py",
+              "test_energy.py")
 
 
 @pytest.hookimpl(trylast=True)

@@ -13,6 +13,10 @@ from surfindent.scenarios.crushing_scene import EARLIER_MODEL
 pytestmark = pytest.mark.yade
 
 
+SMALL_GRAIN = 0.3e-3            # [m] a grain that breaks into a few dozen fragments at the full preset's 0.1 mm limit
+SMALL_GRAIN_PLATES = 1.2e-3     # [m] its plates' width
+
+
 def _books(**given):
     run = Crushing(CrushingInputs(**dict(dict(EARLIER_MODEL, hold_steps=2000, unload=False), **given)))
     run.run()
@@ -42,22 +46,25 @@ def test_the_small_crushings_books_close_but_for_the_release():
 
 @pytest.mark.slow
 def test_the_release_creates_energy_where_grains_break_many_times():
-    """A 0.4 mm grain with the full preset's 0.1 mm limit (about a hundred fragments, seconds): the release of the
-    halves' rest overlaps puts in about a sixth of the plates' work, the books' residual (release 0: they close)."""
-    b, _ = _books(preset="full", grain_diameter=0.4e-3, plate_size=1.5e-3)
+    """A 0.3 mm grain with the full preset's 0.1 mm limit (32 fragments, seconds): the release of the halves' rest
+    overlaps puts in about a seventh of the plates' work (13.5 %), the books' residual (release 0: they close, -1.5 %,
+    and the halves interpenetrate). Measured on 2026-12-25: a 0.4 mm grain on 1.5 mm plates gives the same (16.9 % of
+    the work released, 97 fragments) at ten times the cost (226 s against 35 s beside two runs): its release-free
+    run closes the plates on a collapsing pile for a long time."""
+    b, _ = _books(preset="full", grain_diameter=SMALL_GRAIN, plate_size=SMALL_GRAIN_PLATES)
     assert b["release"] > 0.1 * b["work_in"]
     assert abs(b["residual"] + b["release"]) < 0.02 * b["work_in"], b
-    b0, m0 = _books(preset="full", grain_diameter=0.4e-3, plate_size=1.5e-3, release_speed=0.0)
+    b0, m0 = _books(preset="full", grain_diameter=SMALL_GRAIN, plate_size=SMALL_GRAIN_PLATES, release_speed=0.0)
     assert abs(b0["residual"]) < 0.02 * b0["work_in"] and b0["release"] == 0
     assert m0.cluster_solid_fraction > 2       # but without the release the halves interpenetrate
 
 
 @pytest.mark.slow
 def test_a_release_paid_by_the_breaks_keeps_the_books():
-    """The 0.4 mm grain again, the release paid from what the breaks removed (``release_budget="breaks"``): it puts
+    """The 0.3 mm grain again, the release paid from what the breaks removed (``release_budget="breaks"``): it puts
     back no more than they removed (up to one check period's overshoot) and the books close within 5 % of the work
-    in (unpaid, the test above: about -18 %)."""
-    b, m = _books(preset="full", grain_diameter=0.4e-3, plate_size=1.5e-3, release_budget="breaks")
+    in (-0.9 %; unpaid, the test above: about -15 %)."""
+    b, m = _books(preset="full", grain_diameter=SMALL_GRAIN, plate_size=SMALL_GRAIN_PLATES, release_budget="breaks")
     assert b["release"] > 0 and b["breaks"] > -0.02 * b["release"], b     # net removal, within the overshoot
     assert abs(b["residual"]) < 0.05 * b["work_in"], b
     assert abs(m.energy_residual_share) < 0.05
