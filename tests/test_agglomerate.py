@@ -157,14 +157,15 @@ def test_an_agglomerates_fragments_are_the_clusters_of_its_intact_bonds(agglomer
 
 
 @pytest.mark.slow
-def test_a_wet_agglomerate_holds_together_unloaded_and_a_dry_one_less():
+def test_a_wet_agglomerate_holds_together_unloaded_and_a_dry_one_less(agglomerate_run):
     """The unloading test: wet, the fragments' wet bonds keep the greater part of the mass in one bonded cluster (the
     tests' wet clusters survived unloading); dry only the grain bonds left intact join spheres. At bonds of 1 GPa r²
-    (the default since the plates' contacts resist rolling; at 100 MPa, the criterion's value with free rolling on the
-    plates, this 0.4 mm grain of 64 spheres kept only 0.28: docs/validation.md "The wet bonds' strength")."""
-    strong = dict(SMALL, cohesion=1e9)
-    wet = crushing.Crushing(crushing.CrushingInputs(**strong)).run().result()
-    dry = crushing.Crushing(crushing.CrushingInputs(**dict(strong, wet=False))).run().result()
+    (the default since the plates' contacts resist rolling: the module's wet run; at 100 MPa, the criterion's value
+    with free rolling on the plates, this 0.4 mm grain of 64 spheres kept only 0.28: docs/validation.md "The wet
+    bonds' strength")."""
+    assert crushing.CrushingInputs(**SMALL).cohesion == 1e9
+    _, wet, _ = agglomerate_run
+    dry = crushing.Crushing(crushing.CrushingInputs(**dict(SMALL, wet=False))).run().result()
     assert wet.scalars["cluster_after_unload_share"] > 0.5
     assert dry.scalars["cluster_after_unload_share"] < wet.scalars["cluster_after_unload_share"] - 0.2
 
