@@ -286,7 +286,9 @@ def test_the_local_cluster_listens_on_loopback_only_and_keeps_its_bookkeeping_sl
     import dask
     import psutil
     with dask_runner.local_client(2) as client:
-        listening = {c.laddr for c in psutil.Process().connections(kind="inet") if c.status == psutil.CONN_LISTEN}
+        me = psutil.Process()
+        connections = getattr(me, "net_connections", me.connections)       # psutil 6 renamed it (Debian 13)
+        listening = {c.laddr for c in connections(kind="inet") if c.status == psutil.CONN_LISTEN}
         assert listening and all(a.ip == "127.0.0.1" for a in listening), f"the local cluster listens on {listening}"
         assert client.submit(dask.config.get, "distributed.worker.profile.interval").result() == "1s"
         assert client.submit(dask.config.get, "distributed.scheduler.work-stealing").result() is False
