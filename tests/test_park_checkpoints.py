@@ -84,3 +84,19 @@ def test_a_damaged_parked_checkpoint_is_refused_in_one_line(tmp_path):
     assert back.returncode == 1 and len(back.stderr.strip().splitlines()) == 1
     assert "damaged" in back.stderr and "scene-50000.yade.bin does not match its SHA-256" in back.stderr
     assert checkpoint_files.saved_step(str(out / "A.ckpt")) is None     # no pointer put back beside a bad scene
+
+
+def test_a_run_that_finishes_while_it_is_parked_is_left_out(tmp_path, monkeypatch):
+    """Its checkpoint cleared between the listing and the copy: no copy, no error, its old parked copy removed."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("park_checkpoints", TOOL)
+    tool = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tool)
+    out, parked = tmp_path / "out", tmp_path / "parked"
+    _checkpoint(out / "A.ckpt", 50_000, 1)
+    assert _tool("park", out, "--parked", parked).returncode == 0
+    listed = checkpoint_files.unfinished(str(out))
+    checkpoint_files.clear(str(out / "A.ckpt"))
+    monkeypatch.setattr(tool.checkpoint_files, "unfinished", lambda folder: listed)
+    lines = tool.park(str(out), str(parked))
+    assert len(lines) == 1 and "A.ckpt: no checkpoint" in lines[0] and not (parked / "A.ckpt").exists()

@@ -78,20 +78,24 @@ def park(out: str, parked: str) -> list:
     if not os.path.isdir(out):
         raise UserError(f"{out} is no folder")
     lines = []
-    running = {}
+    running = set()
     for folder, _ in checkpoint_files.unfinished(out):
         name = os.path.basename(folder)
         into = os.path.join(parked, name)
         for attempt in range(3):        # a run going on may replace its checkpoint while it is copied
             pointer = checkpoint_files.read_pointer(folder)
+            if pointer is None:         # the run finished meanwhile (its checkpoint cleared)
+                break
             try:
                 _park_one(folder, pointer, into)
                 break
             except (OSError, checkpoint_files.DamagedCheckpoint) as e:
                 if attempt == 2 or checkpoint_files.read_pointer(folder) == pointer:     # not replaced meanwhile
                     raise checkpoint_files.damaged(folder, str(e)) from None
+        if pointer is None:
+            continue
         size = sum(os.path.getsize(f) for f in glob.glob(os.path.join(into, "*")))
-        running[name] = pointer["iteration"]
+        running.add(name)
         lines.append(f"{name}: step {pointer['iteration']:,} parked in {into} ({size / 1e6:.1f} MB)")
     for into in sorted(glob.glob(os.path.join(parked, "*" + checkpoint_files.SUFFIX))):
         name = os.path.basename(into)
@@ -123,10 +127,8 @@ def unpark(out: str, parked: str) -> list:
         for f in (pointer["scene"], pointer["records"]):
             _copy(os.path.join(into, f + XZ), os.path.join(folder, f), compress=False)
         checkpoint_files.check_files(folder, pointer)
-        for old in glob.glob(os.path.join(folder, "scene-*")) + glob.glob(os.path.join(folder, "records-*")):
-            if os.path.basename(old) not in (pointer["scene"], pointer["records"]):
-                os.remove(old)
         checkpoint_files.replace_json(os.path.join(folder, checkpoint_files.POINTER), pointer)
+        checkpoint_files.remove_others(folder, pointer["scene"], pointer["records"])
         lines.append(f"{name}: step {pointer['iteration']:,} put back into {folder}")
     return lines or [f"nothing parked in {parked}"]
 

@@ -115,8 +115,14 @@ def write_records(folder: str, iteration: int, key: dict, records: dict, snapsho
     scene, recs = scene_name(iteration), f"records-{iteration}.json"
     replace_json(os.path.join(folder, recs), dict(key=key, records=records, snapshots=snapshots, state=state))
     write_pointer(folder, iteration, scene, recs, key_hash(key))
+    remove_others(folder, scene, recs)
+
+
+def remove_others(folder: str, scene: str, records: str) -> None:
+    """Remove the folder's checkpoint files but ``scene`` and ``records`` (file names): an older checkpoint's, once
+    the pointer names the new one."""
     for old in _checkpoint_files(folder):
-        if os.path.basename(old) not in (scene, recs):
+        if os.path.basename(old) not in (scene, records):
             os.remove(old)
 
 
