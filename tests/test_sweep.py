@@ -139,6 +139,33 @@ def test_a_crushing_row_of_todays_model_is_not_estimated_from_the_earlier_models
             "expected: unknown (no committed run of data/results/crushing is like these)", p.stdout
 
 
+def test_every_crushing_row_is_estimated_from_its_own_kind_of_run_only(tmp_path):
+    """The crushing runs table had no column for the dry switch (it has ``wet``), the load factor, the plate size, the
+    sand law or the split, so a dry row was estimated from the wet runs too, and a row of defaults from the +-20 %
+    loads, the 15 mm plates, the linear law and the uneven split. Each row of data/sweeps/crushing.csv, made into the
+    table's row of a run (the summary's own :func:`table_row`) with a time of its own, is now estimated from that run
+    alone."""
+    from surfindent.cli import crushing as crushing_cli
+    from surfindent.io.tables import read_csv, write_csv
+    from surfindent.reports.crushing_summary import COLUMNS, table_row
+    from surfindent.scenarios.crushing_scene import inputs_dict
+    rows = run_tables.read_table(os.path.join(ROOT, "data", "sweeps", "crushing.csv"))
+    scalars = dict(max_depth_bottom=1e-4, max_depth_top=1e-4, iv_bottom=1e-10, cluster_length=5e-3, plates_touch=True,
+                   overlap_ratio_p80=0.3, fragments=100, wall_time_s=0.0)
+    parsed, table = {}, []
+    for i, row in enumerate(rows):
+        args, inputs = crushing_cli.parse(row.args + ["--out", str(tmp_path / f"{row.name}.h5")])
+        parsed[row.name] = args
+        table.append(dict(table_row(row.name, {"inputs": inputs_dict(inputs), "scalars": scalars,
+                                               "load_top": [inputs.target_force]}), wall_time_s=str(1000 + i)))
+    path = tmp_path / "crushing_runs.csv"
+    write_csv(str(path), COLUMNS, table)
+    runs = [dict(r, seconds=float(r["wall_time_s"])) for r in read_csv(str(path))]
+    for i, row in enumerate(rows):
+        seconds = estimates.expected_seconds(estimates.option_values(parsed[row.name]), runs)
+        assert seconds == estimates.START_S + 1000 + i, row.name
+
+
 def test_a_shear_rows_estimate_is_from_the_runs_like_it_unsanded_and_slip_speed_included():
     """The unsanded reference was estimated from every run at its hardness (84 min against its 7), and a row at
     4 m/s from the runs at every speed: both columns are now matched."""
@@ -162,7 +189,7 @@ def test_a_parsed_command_line_is_typed_as_a_table_types_it():
                               inputs=[object()], slip_speed=4.0)
     assert estimates.option_values(args) == {"plate-size": "7.85", "hardness": "1.5 2", "elastic": "no",
                                              "rule": "original", "slip-speed": "4"}
-    runs = [dict(plate_size="7.85", seconds=10.0), dict(plate_size="10", seconds=99.0)]
+    runs = [dict(plate_size_mm="7.85", seconds=10.0), dict(plate_size_mm="10", seconds=99.0)]
     assert estimates.expected_seconds({"plate-size": repr(7.85e-3 / 1e-3)}, runs) == estimates.START_S + 10.0
 
 

@@ -10,8 +10,9 @@ over the grain's, d50 by mass; seed and run, the seed of the strengths and the r
 columns, so that repeats with other strengths are told apart; grain, the grain's representation, so that the runs of
 the earlier model, one sphere that splits, are told from the agglomerates' and a sweep's time estimate,
 :mod:`surfindent.sweeps.estimates`, does not take one for the other; the unloaded second-heaviest cluster's mass
-share and the number of clusters of at least 5 % of the mass, one large cluster or several smaller ones). Runs
-already in the summary are kept."""
+share and the number of clusters of at least 5 % of the mass, one large cluster or several smaller ones; the preset,
+the load factor, the plate size (empty at the preset's), the sand-sand law and the split, the inputs a sweep's rows
+vary, so that its estimate takes a run of the same kind). Runs already in the summary are kept."""
 import json
 import os
 from typing import Optional
@@ -30,7 +31,8 @@ COLUMNS = ("sand", "plates", "hardness_GPa", "wet", "load_on", "force_kN", "max_
            "solid_volume_ratio", "d50_um", "wall_time_s", "seed", "run", "energy_residual_share",
            "onset_share_below_limit", "onset_force_kN", "spread_r90_mm", "off_plates_mass_share",
            "cluster_after_unload_share", "cluster_solid_fraction", "d10_um", "d90_um", "grain",
-           "second_cluster_after_unload_share", "large_clusters_after_unload")
+           "second_cluster_after_unload_share", "large_clusters_after_unload", "preset", "load_factor",
+           "plate_size_mm", "sand_law", "split")
 
 
 TEXT_GROUPS = ("inputs", "scalars", "versions", "input_units")
@@ -94,7 +96,9 @@ def table_row(name: str, run: dict) -> dict:
                 overlap_ratio_p80=f"{s['overlap_ratio_p80']:.4f}", fragments=int(s["fragments"]),
                 solid_volume_ratio=f"{s['solid_volume_ratio']:.4f}" if "solid_volume_ratio" in s else "",
                 d50_um=f"{s['d50'] * 1e6:.1f}" if "d50" in s else "", wall_time_s=f"{s['wall_time_s']:.0f}",
-                seed=inp.seed, run=name, grain=inp.grain, **_newer(s))
+                seed=inp.seed, run=name, grain=inp.grain, preset=inp.preset, load_factor=f"{inp.load_factor:g}",
+                plate_size_mm="" if inp.plate_size is None else f"{inp.plate_size * 1e3:g}", sand_law=inp.sand_law,
+                split=inp.split, **_newer(s))
 
 
 def _newer(s: dict) -> dict:

@@ -3,12 +3,14 @@
 The committed results hold a table of each scenario's runs with their wall time (``data/results/<scenario>/*_runs.csv``:
 ``wall_s`` or ``wall_time_s``, one thread). A sweep's row is expected to take the median wall time of the committed runs
 that agree with it on every column both have (``rs`` is ``rs_mm`` there, ``hardness`` ``hardness_GPa``, ``slip-speed``
-``slip_speed_m_s``; a compression table's preset is in its file name; a shear table's ``unsanded`` is an empty
-``sand``). A row's values are its command line as the scenario's parser reads it (:func:`option_values`), so an empty
-cell is the option's default and a row of defaults is estimated from the runs made with the defaults. An option whose
-default is worked out later (None in the parser: a shearing's hardness, from its crushing state) matches every run; a
-row none agrees with has no estimate. The times were measured on the project's 2-core machine, with another run beside
-them for the long ones."""
+``slip_speed_m_s``, ``plate-size`` ``plate_size_mm``; a compression table's preset is in its file name; a shear table's
+``unsanded`` is an empty ``sand``; a crushing's ``dry`` is the opposite of its table's ``wet``). A row's values are its
+command line as the scenario's parser reads it (:func:`option_values`), so an empty cell is the option's default and a
+row of defaults is estimated from the runs made with the defaults. An option whose default is worked out later (None in
+the parser: a shearing's hardness, from its crushing state) matches every run, but for the columns of
+:data:`EMPTY_DEFAULT`, which a runs table leaves empty at the default (a crushing's plate size, the preset's): a row at
+the default matches only the runs at the default there. A row none agrees with has no estimate. The times were
+measured on the project's 2-core machine, with another run beside them for the long ones."""
 import glob
 import math
 import os
@@ -26,7 +28,10 @@ from ..paths import RESULTS
 if TYPE_CHECKING:   # for annotations only
     import argparse
 
-COLUMNS = {"rs": "rs_mm", "hardness": "hardness_GPa", "slip-speed": "slip_speed_m_s"}   # table -> runs tables
+COLUMNS = {"rs": "rs_mm", "hardness": "hardness_GPa", "slip-speed": "slip_speed_m_s",   # table -> runs tables
+           "plate-size": "plate_size_mm"}
+INVERTED = {"dry": "wet"}           # a switch whose runs table holds its opposite
+EMPTY_DEFAULT = ("plate_size_mm",)  # the column is empty for a run at the option's default (the preset's)
 START_S = 1.5      # [s] a run process's start (Python, YADE, the scene) and end, not in the runs' wall times
 SWEPT_INPUTS = (ImpactInputs, CompressionInputs, CalibrationInputs, ShearInputs)   # the crushing's through the shearing
 
@@ -81,7 +86,16 @@ def option_values(args: "argparse.Namespace") -> dict:
 def expected_seconds(values: dict, runs: list) -> float:
     """The expected wall time of a table row [s]: the median of the :func:`committed_runs` that agree with its
     ``values`` (:func:`option_values`; an empty text is left out), plus :data:`START_S`; None if none does."""
-    cells = {COLUMNS.get(k, k.replace("-", "_")): v for k, v in values.items() if v != ""}
-    alike = [r["seconds"] for r in runs
-             if all(_same(v, r[k]) for k, v in cells.items() if k in r and r[k] not in ("", None))]
-    return START_S + statistics.median(alike) if alike else None
+    cells = {}
+    for k, v in values.items():
+        if v != "":
+            if k in INVERTED:
+                k, v = INVERTED[k], {"yes": "no", "no": "yes"}.get(v.lower(), v)
+            cells[COLUMNS.get(k, k.replace("-", "_"))] = v
+
+    def alike(r):
+        exact = [k for k in EMPTY_DEFAULT if k in r]      # empty there is the default, not "any"
+        return all(_same(v, r[k]) for k, v in cells.items() if k in r and r[k] not in ("", None) and k not in exact) \
+            and all(_same(cells.get(k, ""), r[k] or "") for k in exact)
+    seconds = [r["seconds"] for r in runs if alike(r)]
+    return START_S + statistics.median(seconds) if seconds else None
