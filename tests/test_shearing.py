@@ -89,7 +89,7 @@ def test_shear_inputs_refuse_bad_values_and_take_the_steel_friction_of_the_wet_f
     # free rolling needs a state whose contacts resist rolling, and is not given with a rolling resistance
     assert shearing.ShearInputs(wet, free_rolling=True).free_rolling
     for crushed, bad, match in ((dataclasses.replace(wet, rolling_resistance=0.0), {}, "roll freely already"),
-                                (wet, dict(sanded=False), "roll freely already"),
+                                (wet, dict(sanded=False), "free_rolling needs sand"),
                                 (free, dict(rolling_resistance=0.1), "contradict")):
         with pytest.raises(ValueError, match=match):
             shearing.ShearInputs(crushed, free_rolling=True, **bad)

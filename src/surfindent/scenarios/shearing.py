@@ -106,7 +106,9 @@ class ShearInputs:
         check(self, "shear")
         if not (self.sanded or self.rolling_resistance == 0):
             raise ValueError("shear: rolling_resistance needs sand (a sanded run)")
-        if self.free_rolling and not (self.sanded and self.crushing.rolling_resistance > 0):
+        if self.free_rolling and not self.sanded:
+            raise ValueError("shear: free_rolling needs sand (a sanded run)")
+        if self.free_rolling and not self.crushing.rolling_resistance > 0:
             raise ValueError("shear: free_rolling needs a crushed state whose contacts resist rolling (its crushing's "
                              "--rolling-resistance > 0); this one's fragments roll freely already")
         if self.free_rolling and self.rolling_resistance:
