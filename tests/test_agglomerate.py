@@ -171,16 +171,20 @@ def test_a_wet_agglomerate_holds_together_unloaded_and_a_dry_one_less(agglomerat
 
 
 @pytest.mark.slow
-def test_a_killed_agglomerate_crushing_resumes_with_its_bonds(tmp_path):
+def test_a_killed_agglomerate_crushing_resumes_with_its_bonds_and_its_vtk_files(tmp_path):
     """Killed right after its second checkpoint (SIGKILL, as a crash), after bonds broke, and started again, the
     script's run ends as its uninterrupted run did (one thread, the same checkpoints, bit for bit): the broken bonds
-    stay broken (the checkpoint keeps them), the records, the fragments and the unloading test the same."""
+    stay broken (the checkpoint keeps them), the records, the fragments and the unloading test the same. Both write
+    VTK files every 5000 steps: the same files, byte for byte, the kill and the resume notwithstanding, and the
+    uninterrupted run's hold its plates and fragments (tests/test_vtk.py's checks; the crushing's VTK test was a run
+    of its own)."""
     from surfindent.io.readers import read_run
 
-    def script(name):
-        out = str(tmp_path / f"{name}.h5")
+    def script(name):       # each run in a folder of its own, under one name (the VTK files' names come from it)
+        out = str(tmp_path / name / "crush.h5")
         return out, ["/usr/bin/python3", os.path.join(ROOT, "scripts", "crushing.py"), "--preset", "small",
-                     "--hold-steps", "2000", "--out", out, "--checkpoint-every", str(CHECKPOINT_EVERY), "--quiet"]
+                     "--hold-steps", "2000", "--out", out, "--checkpoint-every", str(CHECKPOINT_EVERY), "--quiet",
+                     "--vtk", str(tmp_path / name / "vtk"), "--vtk-every", "5000"]
     env = dict(os.environ, YADE_PREFIX=PREFIX, OMP_NUM_THREADS="1")
     out, args = script("whole")
     subprocess.run(args, env=env, check=True, capture_output=True, timeout=900)
@@ -197,6 +201,12 @@ def test_a_killed_agglomerate_crushing_resumes_with_its_bonds(tmp_path):
         np.testing.assert_array_equal(whole[name], again[name], err_msg=name)
     for name in ("fragments", "events", "d50", "cluster_after_unload_share", "energy_residual_share"):
         assert again["scalars"][name] == whole["scalars"][name], name
+    files = {name: sorted(os.listdir(tmp_path / name / "vtk")) for name in ("whole", "cut")}
+    assert files["whole"] == files["cut"] and len(files["whole"]) > 3 * 2 * CHECKPOINT_EVERY // 5000
+    for f in files["whole"]:
+        assert (tmp_path / "whole" / "vtk" / f).read_bytes() == (tmp_path / "cut" / "vtk" / f).read_bytes(), f
+    from test_vtk import check_crushing_files       # skips here without Debian's python3-vtk9
+    check_crushing_files(tmp_path / "whole" / "vtk", out)
 
 
 @pytest.mark.slow

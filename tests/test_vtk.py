@@ -165,17 +165,10 @@ def test_impact_files_hold_the_runs_depths_and_the_indenter_and_change_nothing(t
     assert np.linalg.norm(mid["velocity_m_s"][n]) < 20 and mid["velocity_m_s"][n][2] < 0
 
 
-@pytest.mark.slow
-@pytest.mark.yade
-def test_crushing_files_hold_both_plates_and_the_fragments_through_checkpoints(tmp_path):
-    """The small preset (about a minute), checkpoints every 10,000 steps (each read back),
-    written every 5000 steps: no write is lost or moved by a checkpoint; the last files
-    equal the HDF5 file's plates and fragments."""
-    vtk = tmp_path / "vtk"
-    out = tmp_path / "crush.h5"
-    done = script("crushing", "--preset", "small", "--hold-steps", 2000, "--checkpoint-every", 10000,
-                  "--vtk", vtk, "--vtk-every", 5000, "--out", out, "--quiet")
-    assert done.returncode == 0, done.stderr
+def check_crushing_files(vtk, out):
+    """A crushing's VTK files in folder ``vtk`` (``crush``, written every 5000 steps, here through checkpoints, a kill
+    and a resume: tests/test_agglomerate.py) against its HDF5 file ``out``: no write is lost or moved by a checkpoint;
+    the last files equal the file's plates and fragments."""
     with h5py.File(out, "r") as f:
         plates = {p: (f[f"{p}/x"][()], f[f"{p}/y"][()], f[f"{p}/depth"][()]) for p in ("bottom", "top")}
         frag = {k: f[f"fragments/{k}"][()] for k in ("position", "radius", "velocity")}
