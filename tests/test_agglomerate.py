@@ -168,6 +168,16 @@ def test_a_wet_agglomerate_holds_together_unloaded_and_a_dry_one_less(agglomerat
     dry = crushing.Crushing(crushing.CrushingInputs(**dict(SMALL, wet=False))).run().result()
     assert wet.scalars["cluster_after_unload_share"] > 0.5
     assert dry.scalars["cluster_after_unload_share"] < wet.scalars["cluster_after_unload_share"] - 0.2
+    # dry, the unloaded clusters are the fragments the grain bonds hold (no wet bonds): the largest, the next and the
+    # large ones (at least 5 % of the mass) are the heaviest fragments', here from the spheres' radii (one density)
+    # (the earlier model's dry test, a sphere grain's small crushing of its own, asserted the same of its pieces)
+    frag = dry.groups["fragments"]
+    masses = np.bincount(frag["fragment"], weights=frag["radius"] ** 3)
+    shares = np.sort(masses)[::-1] / np.sum(masses)
+    assert dry.scalars["cluster_after_unload_share"] == pytest.approx(shares[0], rel=1e-9)
+    assert dry.scalars["second_cluster_after_unload_share"] == pytest.approx(shares[1], rel=1e-9)
+    assert dry.scalars["large_clusters_after_unload"] == np.sum(shares >= crushing.LARGE_CLUSTER_SHARE) > 1
+    assert dry.scalars["unload_rest_speed"] >= 0
 
 
 @pytest.mark.slow

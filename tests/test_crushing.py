@@ -248,22 +248,6 @@ def test_the_unloading_test_measures_the_bonded_clusters_and_puts_the_loaded_sce
     assert small_run["gap"] == small_run["recorded_gap"]
 
 
-@pytest.mark.slow
-def test_a_dry_crushing_unloaded_leaves_its_heaviest_fragment_as_its_largest_cluster():
-    """Dry there are no bonds, so the unloading test's share is the heaviest fragment's mass share, here from the
-    radii (one density)."""
-    dry = crushing.Crushing(crushing.CrushingInputs(**EARLIER_MODEL, preset="small", hold_steps=2000,
-                                                    wet=False)).run().result()
-    radii = dry.groups["fragments"]["radius"]
-    assert dry.scalars["cluster_after_unload_share"] == pytest.approx(np.max(radii ** 3) / np.sum(radii ** 3),
-                                                                      rel=1e-9)
-    assert dry.scalars["unload_rest_speed"] >= 0
-    # the next heaviest and the large ones (of at least 5 % of the mass) are the fragments' too
-    shares = np.sort(radii ** 3)[::-1] / np.sum(radii ** 3)
-    assert dry.scalars["second_cluster_after_unload_share"] == pytest.approx(shares[1], rel=1e-9)
-    assert dry.scalars["large_clusters_after_unload"] == np.sum(shares >= crushing.LARGE_CLUSTER_SHARE) > 1
-
-
 def test_the_clusters_mass_shares_come_heaviest_first():
     """Three clusters of 2, 3 and 2.5 kg: shares 3, 2.5, 2 over 7.5, the largest first; no spheres, none."""
     from surfindent.models import clusters
