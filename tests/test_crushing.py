@@ -196,9 +196,10 @@ def test_the_plates_touch_with_the_conditions_steel_friction_and_sand_with_table
 
 @pytest.fixture(scope="module", params=["halves", "uneven"])
 def small_run(request):
-    """The small preset, indentable plates, wet, each fragment pattern; the results taken
-    before the scene is reset."""
-    c = crushing.Crushing(crushing.CrushingInputs(**EARLIER_MODEL, preset="small", hold_steps=2000,
+    """The small preset, indentable plates, wet, each fragment pattern, at 0.3 of the preset's load (5.8 kN: its three
+    breaks come below 3.6 kN, and the rest of a run to the full 19.2 kN, 166,000 steps, was the plates sinking 0.47
+    mm into the grid under four fragments); the results taken before the scene is reset."""
+    c = crushing.Crushing(crushing.CrushingInputs(**EARLIER_MODEL, preset="small", hold_steps=2000, load_factor=0.3,
                                                   split=request.param)).run()
     from yade import O
     bottom_z = min(O.bodies[i].state.pos[2] for i in c.sc.bottom_ids)
