@@ -168,15 +168,19 @@ def test_a_wet_agglomerate_holds_together_unloaded_and_a_dry_one_less(agglomerat
     dry = crushing.Crushing(crushing.CrushingInputs(**dict(SMALL, wet=False))).run().result()
     assert wet.scalars["cluster_after_unload_share"] > 0.5
     assert dry.scalars["cluster_after_unload_share"] < wet.scalars["cluster_after_unload_share"] - 0.2
-    # dry, the unloaded clusters are the fragments the grain bonds hold (no wet bonds): the largest, the next and the
-    # large ones (at least 5 % of the mass) are the heaviest fragments', here from the spheres' radii (one density)
-    # (the earlier model's dry test, a sphere grain's small crushing of its own, asserted the same of its pieces)
+    # dry, only the grain bonds join spheres, and the lift can break some but join none: the unloaded clusters are
+    # pieces of the loaded scene's fragments, so the largest is at most the heaviest fragment and the two largest at
+    # most the two heaviest (mass shares from the spheres' radii: one density). Equal on Debian 12 (no bond broke in
+    # the lift); on Debian 13 (YADE 2025.2.0) the second-largest cluster was 0.2245 against the fragment's 0.2373.
+    # The large clusters (at least 5 % of the mass) count the two largest where they are large.
     frag = dry.groups["fragments"]
     masses = np.bincount(frag["fragment"], weights=frag["radius"] ** 3)
     shares = np.sort(masses)[::-1] / np.sum(masses)
-    assert dry.scalars["cluster_after_unload_share"] == pytest.approx(shares[0], rel=1e-9)
-    assert dry.scalars["second_cluster_after_unload_share"] == pytest.approx(shares[1], rel=1e-9)
-    assert dry.scalars["large_clusters_after_unload"] == np.sum(shares >= crushing.LARGE_CLUSTER_SHARE) > 1
+    first, second = dry.scalars["cluster_after_unload_share"], dry.scalars["second_cluster_after_unload_share"]
+    assert 0 < first <= shares[0] * (1 + 1e-9) and 0 < second <= first
+    assert first + second <= (shares[0] + shares[1]) * (1 + 1e-9)
+    assert dry.scalars["large_clusters_after_unload"] >= (first >= crushing.LARGE_CLUSTER_SHARE) + \
+        (second >= crushing.LARGE_CLUSTER_SHARE)
     assert dry.scalars["unload_rest_speed"] >= 0
 
 
