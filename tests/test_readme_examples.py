@@ -26,7 +26,7 @@ CLUSTER = "<!-- the cluster recipe"        # the comment before the README's clu
 LIMIT_S = 300.0                            # an example runs in under 5 minutes, or is skipped as a long run
 
 SKIPPED = {
-    "./run.sh test": "the whole test suite (this test among them; about 20 minutes on 2 cores)",
+    "./run.sh test": "the whole test suite (this test among them; about 15 minutes on 2 cores)",
     './run.sh test -m "not slow" -n 2 --dist loadfile': "the fast tier, run on its own",
     "./run.sh build": "builds the plugin (about 4 min on 2 cores) and, as root, installs it into YADE's system "
                       "folder, which every run on the machine loads; the tests use the checkout's build",
