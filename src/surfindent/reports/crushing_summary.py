@@ -1,18 +1,18 @@
 """The summary of the crushing runs: one HDF5 file with every run, and the CSV of the paper's measures.
 
-:func:`summarize` reads the complete crushing run files of any folder (naming each file left out: not complete,
-another scenario's) and writes into a results folder ``crushing_summary.h5``
-(per run: the records, both plates' depth maps, the fragments, the breakage events, the overlap ratios, inputs,
-measures, versions: what Fig. 14 needs) and ``crushing_runs.csv``, one row per run with the columns
-:data:`COLUMNS` (units in the names; hardness empty for rigid plates; force_kN the top plate's load at the end,
-plate_contact_load_share its share carried by plate-plate contacts, solid_volume_ratio the fragments' summed volume
-over the grain's, d50 by mass; seed and run, the seed of the strengths and the run's name, beyond the issue's
-columns, so that repeats with other strengths are told apart; grain, the grain's representation, so that the runs of
-the earlier model, one sphere that splits, are told from the agglomerates' and a sweep's time estimate,
-:mod:`surfindent.sweeps.estimates`, does not take one for the other; the unloaded second-heaviest cluster's mass
-share and the number of clusters of at least 5 % of the mass, one large cluster or several smaller ones; the preset,
-the load factor, the plate size (empty at the preset's), the sand-sand law and the split, the inputs a sweep's rows
-vary, so that its estimate takes a run of the same kind). Runs already in the summary are kept."""
+:func:`summarize` reads the complete crushing run files of any folder (naming each file left out: not complete, another
+scenario's) and writes into a results folder ``crushing_summary.h5`` (per run: the records, both plates' depth maps, the
+fragments, the breakage events, the overlap ratios, inputs, measures, versions: what Fig. 14 needs) and
+``crushing_runs.csv``, one row per run with the columns :data:`COLUMNS` (units in the names; hardness empty for rigid
+plates; force_kN the top plate's load at the end, plate_contact_load_share its share carried by plate-plate contacts,
+solid_volume_ratio the fragments' summed volume over the grain's, d50 by mass; seed and run, the seed of the strengths
+and the run's name, beyond the issue's columns, so that repeats with other strengths are told apart; grain, the grain's
+representation, so that the runs of the earlier model, one sphere that splits, are told from the agglomerates' and a
+sweep's time estimate, :mod:`surfindent.sweeps.estimates`, does not take one for the other; the unloaded second-heaviest
+cluster's mass share and the number of clusters of at least 5 % of the mass, one large cluster or several smaller ones;
+the preset, the load factor, the plate size (empty at the preset's), the sand-sand law, the split and the grain diameter
+(empty at the sand's), the inputs a sweep's rows vary, so that its estimate takes a run of the same kind). Runs already
+in the summary are kept."""
 import json
 import os
 from typing import Optional
@@ -32,7 +32,7 @@ COLUMNS = ("sand", "plates", "hardness_GPa", "wet", "load_on", "force_kN", "max_
            "onset_share_below_limit", "onset_force_kN", "spread_r90_mm", "off_plates_mass_share",
            "cluster_after_unload_share", "cluster_solid_fraction", "d10_um", "d90_um", "grain",
            "second_cluster_after_unload_share", "large_clusters_after_unload", "preset", "load_factor",
-           "plate_size_mm", "sand_law", "split")
+           "plate_size_mm", "sand_law", "split", "grain_diameter_mm")
 
 
 TEXT_GROUPS = ("inputs", "scalars", "versions", "input_units")
@@ -97,8 +97,13 @@ def table_row(name: str, run: dict) -> dict:
                 solid_volume_ratio=f"{s['solid_volume_ratio']:.4f}" if "solid_volume_ratio" in s else "",
                 d50_um=f"{s['d50'] * 1e6:.1f}" if "d50" in s else "", wall_time_s=f"{s['wall_time_s']:.0f}",
                 seed=inp.seed, run=name, grain=inp.grain, preset=inp.preset, load_factor=f"{inp.load_factor:g}",
-                plate_size_mm="" if inp.plate_size is None else f"{inp.plate_size * 1e3:g}", sand_law=inp.sand_law,
-                split=inp.split, **_newer(s))
+                plate_size_mm=_mm(inp.plate_size), sand_law=inp.sand_law,
+                split=inp.split, grain_diameter_mm=_mm(inp.grain_diameter), **_newer(s))
+
+
+def _mm(length: Optional[float]) -> str:
+    """An input length [m] in mm as text, empty for None (the default worked out from other inputs)."""
+    return "" if length is None else f"{length * 1e3:g}"
 
 
 def _newer(s: dict) -> dict:

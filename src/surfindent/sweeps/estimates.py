@@ -3,14 +3,15 @@
 The committed results hold a table of each scenario's runs with their wall time (``data/results/<scenario>/*_runs.csv``:
 ``wall_s`` or ``wall_time_s``, one thread). A sweep's row is expected to take the median wall time of the committed runs
 that agree with it on every column both have (``rs`` is ``rs_mm`` there, ``hardness`` ``hardness_GPa``, ``slip-speed``
-``slip_speed_m_s``, ``plate-size`` ``plate_size_mm``; a compression table's preset is in its file name; a shear table's
-``unsanded`` is an empty ``sand``; a crushing's ``dry`` is the opposite of its table's ``wet``). A row's values are its
-command line as the scenario's parser reads it (:func:`option_values`), so an empty cell is the option's default and a
-row of defaults is estimated from the runs made with the defaults. An option whose default is worked out later (None in
-the parser: a shearing's hardness, from its crushing state) matches every run, but for the columns of
-:data:`EMPTY_DEFAULT`, which a runs table leaves empty at the default (a crushing's plate size, the preset's): a row at
-the default matches only the runs at the default there. A row none agrees with has no estimate. The times were
-measured on the project's 2-core machine, with another run beside them for the long ones."""
+``slip_speed_m_s``, ``plate-size`` ``plate_size_mm``, ``grain-diameter`` ``grain_diameter_mm``; a compression table's
+preset is in its file name; a shear table's ``unsanded`` is an empty ``sand``; a crushing's ``dry`` is the opposite of
+its table's ``wet``). A row's values are its command line as the scenario's parser reads it (:func:`option_values`), so
+an empty cell is the option's default and a row of defaults is estimated from the runs made with the defaults. An option
+whose default is worked out later (None in the parser: a shearing's hardness, from its crushing state) matches every
+run, but for the columns of :data:`EMPTY_DEFAULT`, which a runs table leaves empty at the default (a crushing's plate
+size, the preset's, and grain diameter, the sand's): a row at the default matches only the runs at the default there. A
+row none agrees with has no estimate. The times were measured on the project's 2-core machine, with another run beside
+them for the long ones."""
 import glob
 import math
 import os
@@ -29,9 +30,9 @@ if TYPE_CHECKING:   # for annotations only
     import argparse
 
 COLUMNS = {"rs": "rs_mm", "hardness": "hardness_GPa", "slip-speed": "slip_speed_m_s",   # table -> runs tables
-           "plate-size": "plate_size_mm"}
+           "plate-size": "plate_size_mm", "grain-diameter": "grain_diameter_mm"}
 INVERTED = {"dry": "wet"}           # a switch whose runs table holds its opposite
-EMPTY_DEFAULT = ("plate_size_mm",)  # the column is empty for a run at the option's default (the preset's)
+EMPTY_DEFAULT = ("plate_size_mm", "grain_diameter_mm")   # empty at the option's default (the preset's, the sand's)
 START_S = 1.5      # [s] a run process's start (Python, YADE, the scene) and end, not in the runs' wall times
 SWEPT_INPUTS = (ImpactInputs, CompressionInputs, CalibrationInputs, ShearInputs)   # the crushing's through the shearing
 
