@@ -8,6 +8,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 from surfindent.io import checkpoint_files
 from surfindent.io.hdf5 import write_results
@@ -100,3 +101,17 @@ def test_a_run_that_finishes_while_it_is_parked_is_left_out(tmp_path, monkeypatc
     monkeypatch.setattr(tool.checkpoint_files, "unfinished", lambda folder: listed)
     lines = tool.park(str(out), str(parked))
     assert len(lines) == 1 and "A.ckpt: no checkpoint" in lines[0] and not (parked / "A.ckpt").exists()
+
+
+def test_the_parked_checkpoints_are_not_ignored_by_git():
+    """The parked checkpoints are there to be committed, but the checkout's .gitignore left out every ``*.ckpt/``
+    folder (a run's checkpoints in out/), so ``git add data/parked/crushing`` added nothing and a session's parked
+    checkpoints never reached the repository. The parking's folders are ignored no longer; a run's still are."""
+    if shutil.which("git") is None or not os.path.isdir(os.path.join(ROOT, ".git")):
+        pytest.skip("not a git checkout")
+    parked = ["data/parked/crushing/GB_full_H2.5_wet.ckpt/latest.json",
+              "data/parked/crushing/GB_full_H2.5_wet.ckpt/scene-850000.yade.bin.xz"]
+    run = "runs/GB_full_H2.5_wet.ckpt/latest.json"          # a run's checkpoint outside out/
+    ignored = subprocess.run(["git", "check-ignore", "--no-index", *parked, run], cwd=ROOT, capture_output=True,
+                             text=True)
+    assert ignored.stdout.split() == [run], ignored
